@@ -23,9 +23,11 @@ add_library(sandray::kernel ALIAS sandray_kernel)
 target_include_directories(sandray_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sandray_kernel PRIVATE sandray::warnings)
 
-# Render building blocks without heavy dependencies: camera model, pixel filters, sample positions.
+# Render building blocks without heavy dependencies: camera model, pixel filters, sample positions,
+# the adaptive image sampler (TBB threads).
 add_library(sandray_render_core STATIC
   render/camera_model.cpp
+  render/image_sampler.cpp
   render/pixel_filter.cpp
   render/progress_bar.cpp
   render/sample_pattern.cpp
@@ -33,7 +35,7 @@ add_library(sandray_render_core STATIC
 )
 add_library(sandray::render_core ALIAS sandray_render_core)
 target_include_directories(sandray_render_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sandray_render_core PRIVATE sandray::warnings)
+target_link_libraries(sandray_render_core PUBLIC TBB::tbb PRIVATE sandray::warnings)
 
 # Image output through OpenImageIO, kept in its own library (OIIO is slow to compile and to load).
 add_library(sandray_image STATIC render/image_writer.cpp render/texture_cache.cpp)

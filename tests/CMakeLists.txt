@@ -14,6 +14,7 @@ add_executable(sandray_tests
   plugin_host_test.cpp
   api_spaces_test.cpp
   decl2h_test.cpp
+  image_sampler_test.cpp
   render_core_test.cpp
   triangulate_test.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/layouts_params.h

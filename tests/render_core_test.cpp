@@ -1,8 +1,7 @@
-// Camera rays, pixel filters and sample positions against closed forms; the progress bar.
+// Camera rays, pixel filters and sample random numbers against closed forms; the progress bar.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <set>
 #include <thread>
 
 #include "render/camera_model.h"
@@ -126,35 +125,6 @@ TEST(PixelFilter, LanczosAndGaussShape) {
   EXPECT_FLOAT_EQ(g.weight1d(0, g.width), 1.0f);
   EXPECT_NEAR(g.weight1d(1.5f, g.width), 0.0f, 1e-6);  // reaches zero at the radius
   EXPECT_FLOAT_EQ(g.weight1d(0.7f, g.width), g.weight1d(-0.7f, g.width));
-}
-
-TEST(SamplePattern, LevelsGiveFourToTheNSamplesOneInEachStratum) {
-  for (int level = 0; level <= 3; ++level) {
-    int side = samplesPerSide(level);
-    EXPECT_EQ(side, 1 << level);
-    std::set<int> strata;
-    for (int i = 0; i < side * side; ++i) {
-      SamplePosition p = samplePosition(7, 9, level, i, 1.0f);
-      ASSERT_GE(p.x, 7.0f);
-      ASSERT_LT(p.x, 8.0f);
-      ASSERT_GE(p.y, 9.0f);
-      ASSERT_LT(p.y, 10.0f);
-      strata.insert(int((p.x - 7) * side) + side * int((p.y - 9) * side));
-    }
-    EXPECT_EQ(strata.size(), size_t(side * side));
-  }
-}
-
-TEST(SamplePattern, PositionsDependOnlyOnPixelAndIndex) {
-  SamplePosition a = samplePosition(3, 4, 2, 5, 1.0f), b = samplePosition(3, 4, 2, 5, 1.0f);
-  EXPECT_EQ(a.x, b.x);
-  EXPECT_EQ(a.y, b.y);
-  SamplePosition centred = samplePosition(3, 4, 0, 0, 0.0f);
-  EXPECT_FLOAT_EQ(centred.x, 3.5f);
-  // Level -1: one sample for each 2x2 block, shared by its pixels.
-  SamplePosition p = samplePosition(5, 7, -1, 0, 0.0f), q = samplePosition(4, 6, -1, 0, 0.0f);
-  EXPECT_FLOAT_EQ(p.x, q.x);
-  EXPECT_FLOAT_EQ(p.x, 5.0f);
 }
 
 TEST(SamplePattern, RandomNumbersAreUniform) {

@@ -119,6 +119,21 @@ TEST(Renderer, RendersAreDeterministicAndIncremental) {
   EXPECT_EQ(r.renderer.image().pixels, first);
 }
 
+// `samples -2 2` refines only the cells an edge of the quad crosses: the same image as 16
+// samples everywhere, from far fewer eye rays.
+TEST(Renderer, AdaptiveSamplingRefinesOnlyWhereTheContrastIs) {
+  RenderRun r(false);
+  r.run.text("options \"uniform\" samples 2 2 end options\nrender \"root\" \"cam_i\" \"uniform\"\n", "uniform.mi");
+  std::vector<float> uniform = r.renderer.image().pixels;
+  uint64_t uniformRays = r.renderer.statistics().eyeRays;
+  EXPECT_EQ(uniformRays, 16u * 16 * 16);
+  r.run.text("options \"adaptive\" samples -2 2 contrast 0.1 0.1 0.1 0.1 end options\n"
+             "render \"root\" \"cam_i\" \"adaptive\"\n", "adaptive.mi");
+  ASSERT_TRUE(r.run.errors().empty()) << r.run.errors().front();
+  EXPECT_EQ(r.renderer.image().pixels, uniform);
+  EXPECT_LT(r.renderer.statistics().eyeRays, uniformRays / 2);
+}
+
 TEST(Renderer, CameraOutputsAreWritten) {
   std::string path = "/tmp/sandray_render_" + std::to_string(::getpid()) + ".exr";
   RenderSession session;

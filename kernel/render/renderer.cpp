@@ -344,6 +344,46 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
   return true;
 }
 
+bool Renderer::sample(float x, float y, float rgba[4]) {
+  Ray ray = eyeCamera_->primaryRay(x, y);
+  ++tLocal.eyeRays;
+  miColor color{0, 0, 0, 0};
+  bool answered;
+  if (lens_.empty()) {
+    answered = trace(ray, nullptr, miRAY_EYE, &color, x, y);
+  } else {
+    // Lens shaders see the eye ray and trace what they choose with mi_trace_eye.
+    miState ls;
+    startState(ls, miRAY_EYE, ray);
+    ls.raster_x = x;
+    ls.raster_y = y;
+    answered = shaders_.run(lens_, &color, &ls);
+  }
+  if (!answered) return false;  // nothing: black, alpha 0
+  const float col[4] = {color.r, color.g, color.b, color.a};
+  for (float f : col)
+    if (!std::isfinite(f)) {
+      ++tLocal.badSamples;
+      return false;
+    }
+  std::copy(col, col + 4, rgba);
+  return true;
+}
+
+void Renderer::batchDone() {
+  {
+    std::lock_guard<std::mutex> hold(statsLock_);
+    stats_.eyeRays += tLocal.eyeRays;
+    stats_.hits += tLocal.hits;
+    stats_.shaderCalls += tLocal.shaderCalls;
+    stats_.badSamples += tLocal.badSamples;
+    stats_.lightSamples += tLocal.lightSamples;
+    stats_.shadowRays += tLocal.shadowRays;
+    stats_.secondaryRays += tLocal.secondaryRays;
+  }
+  tLocal = LocalCounters{};
+}
+
 void Renderer::startState(miState& state, int kind, const Ray& ray) const {
   std::memset(&state, 0, sizeof state);
   state.version = MI_STATE_VERSION;
@@ -618,111 +658,37 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   image_.height = cs.yResolution;
   image_.channels = 4;
   image_.pixels.assign(size_t(image_.width) * image_.height * 4, 0.0f);
-  int level = std::max(0, opt->min_samples);
-  int side = samplesPerSide(level);
-  float jitter = opt->jitter;
-
   bindShaders(db);
+  SamplingSettings sampling;
+  sampling.minLevel = opt->min_samples;
+  sampling.maxLevel = std::max(opt->min_samples, opt->max_samples);
+  const float contrast[4] = {opt->contrast.r, opt->contrast.g, opt->contrast.b, opt->contrast.a};
+  std::copy(contrast, contrast + 4, sampling.contrast);
+  sampling.jitter = opt->jitter;
+  sampling.x0 = cs.windowXl;
+  sampling.y0 = cs.windowYl;
+  sampling.x1 = cs.windowXh;
+  sampling.y1 = cs.windowYh;
+  if (sampling.maxLevel > kMaxSampleLevel || sampling.minLevel < kMinSampleLevel)
+    messages.warning(Module::Render, at,
+                     "samples " + std::to_string(sampling.minLevel) + " " + std::to_string(sampling.maxLevel) +
+                         " is outside sandray's range " + std::to_string(kMinSampleLevel) + " .. " +
+                         std::to_string(kMaxSampleLevel) + " (256 samples per pixel): clamped");
   // The pixel filter: `filter type [width [height]]`, mental ray's default widths.
-  PixelFilter filter;
   if (const mi::Statement* f = find(options.element, "filter"); f && !f->args.empty()) {
     bool known = false;
-    filter = PixelFilter::named(f->args[0].text, &known);
-    if (f->args.size() > 1) filter.width = filter.height = static_cast<float>(f->args[1].number);
-    if (f->args.size() > 2) filter.height = static_cast<float>(f->args[2].number);
+    sampling.filter = PixelFilter::named(f->args[0].text, &known);
+    if (f->args.size() > 1) sampling.filter.width = sampling.filter.height = static_cast<float>(f->args[1].number);
+    if (f->args.size() > 2) sampling.filter.height = static_cast<float>(f->args[2].number);
   }
-  // A box no wider than a pixel only averages each pixel's own samples; other filters
-  // reach into neighbours, so the samples are kept for a second, gathering pass.
-  const int perPixel = side * side;
-  const bool keepSamples = !(filter.kind == FilterKind::Box && filter.width <= 1 && filter.height <= 1);
-  std::vector<float> samples(keepSamples ? size_t(image_.width) * image_.height * perPixel * 4 : 0, 0.0f);
   // The progress bar is for people watching a terminal; logs and pipes get none.
   ProgressBar progress(std::max(0, cs.windowYh - cs.windowYl), messages.level() >= 3 && isatty(fileno(stderr)));
-  auto renderRow = [&](int py) {
-    for (int px = cs.windowXl; px < cs.windowXh; ++px) {
-      float sum[4] = {0, 0, 0, 0};
-      for (int s = 0; s < side * side; ++s) {
-        SamplePosition sp = samplePosition(px, py, level, s, jitter);
-        Ray ray = camera.primaryRay(sp.x, sp.y);
-        ++tLocal.eyeRays;
-        miColor color{0, 0, 0, 0};
-        bool answered;
-        if (lens_.empty()) {
-          answered = trace(ray, nullptr, miRAY_EYE, &color, sp.x, sp.y);
-        } else {
-          // Lens shaders see the eye ray and trace what they choose with mi_trace_eye.
-          miState ls;
-          startState(ls, miRAY_EYE, ray);
-          ls.raster_x = sp.x;
-          ls.raster_y = sp.y;
-          answered = shaders_.run(lens_, &color, &ls);
-        }
-        if (!answered) continue;  // nothing: black, alpha 0
-        float col[4] = {color.r, color.g, color.b, color.a};
-        bool finite = true;
-        for (float f : col) finite = finite && std::isfinite(f);
-        if (!finite) {
-          ++tLocal.badSamples;
-          continue;
-        }
-        for (int k = 0; k < 4; ++k) sum[k] += col[k];
-        if (keepSamples) std::memcpy(&samples[((size_t(py) * image_.width + px) * perPixel + s) * 4], col, sizeof col);
-      }
-      float* pixel = &image_.pixels[(size_t(py) * image_.width + px) * 4];
-      for (int k = 0; k < 4; ++k) pixel[k] = sum[k] / float(side * side);
-    }
-    {
-      std::lock_guard<std::mutex> hold(statsLock_);
-      stats_.eyeRays += tLocal.eyeRays;
-      stats_.hits += tLocal.hits;
-      stats_.shaderCalls += tLocal.shaderCalls;
-      stats_.badSamples += tLocal.badSamples;
-      stats_.lightSamples += tLocal.lightSamples;
-      stats_.shadowRays += tLocal.shadowRays;
-      stats_.secondaryRays += tLocal.secondaryRays;
-    }
-    tLocal = LocalCounters{};
-    progress.advance();
-  };
+  eyeCamera_ = &camera;
   auto renderStart = std::chrono::steady_clock::now();
-  // Rows are independent and every sample is keyed by its pixel: the image does not depend
-  // on the number of threads or the order rows are done in.
+  // Every sample is keyed by its position: the image does not depend on the number of threads.
   tbb::task_arena arena(threads_ > 0 ? threads_ : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(cs.windowYl, std::max(cs.windowYl, cs.windowYh)),
-                      [&](const tbb::blocked_range<int>& rows) {
-                        for (int py = rows.begin(); py != rows.end(); ++py) renderRow(py);
-                      });
-  });
-  if (keepSamples) {
-    std::vector<float> filtered(image_.pixels.size(), 0.0f);
-    const int rx = static_cast<int>(std::ceil(filter.radiusX())), ry = static_cast<int>(std::ceil(filter.radiusY()));
-    auto filterRow = [&](int py) {
-      for (int px = cs.windowXl; px < cs.windowXh; ++px) {
-        double sum[4] = {0, 0, 0, 0}, weights = 0;
-        for (int qy = std::max(cs.windowYl, py - ry); qy <= std::min(cs.windowYh - 1, py + ry); ++qy)
-          for (int qx = std::max(cs.windowXl, px - rx); qx <= std::min(cs.windowXh - 1, px + rx); ++qx)
-            for (int s = 0; s < perPixel; ++s) {
-              SamplePosition sp = samplePosition(qx, qy, level, s, jitter);
-              float w = filter.weight(sp.x - (px + 0.5f), sp.y - (py + 0.5f));
-              if (w == 0) continue;
-              const float* c = &samples[((size_t(qy) * image_.width + qx) * perPixel + s) * 4];
-              for (int k = 0; k < 4; ++k) sum[k] += w * c[k];
-              weights += w;
-            }
-        float* out = &filtered[(size_t(py) * image_.width + px) * 4];
-        const float* own = &image_.pixels[(size_t(py) * image_.width + px) * 4];
-        for (int k = 0; k < 4; ++k) out[k] = std::fabs(weights) > 1e-12 ? static_cast<float>(sum[k] / weights) : own[k];
-      }
-    };
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(cs.windowYl, std::max(cs.windowYl, cs.windowYh)),
-                        [&](const tbb::blocked_range<int>& rows) {
-                          for (int py = rows.begin(); py != rows.end(); ++py) filterRow(py);
-                        });
-    });
-    image_.pixels.swap(filtered);
-  }
+  arena.execute([&] { sampleImage(sampling, *this, image_.pixels.data(), image_.width, &progress); });
+  eyeCamera_ = nullptr;
   progress.finish();
   stats_.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - renderStart).count();
   if (stats_.badSamples)

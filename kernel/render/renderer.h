@@ -2,9 +2,9 @@
 // materials' shader lists, and writes the camera's output images.
 //
 // What it does and does not do yet is listed in docs/status.md: eye rays (through lens
-// shaders) at the `samples` minimum with the pixel filters, on TBB threads; lights, area
-// lights and shadow rays (with shadow shaders); secondary rays under the trace depths;
-// textures. Adaptive sampling and volumes are still to come.
+// shaders) sampled adaptively by `samples min max` and `contrast` (image_sampler.h) with
+// the pixel filters, on TBB threads; lights, area lights and shadow rays (with shadow
+// shaders); secondary rays under the trace depths; textures. Volumes are still to come.
 #pragma once
 
 #include <chrono>
@@ -15,6 +15,7 @@
 #include "cmd/scene_builder.h"
 #include "shader.h"
 #include "plugins/shader_host.h"
+#include "render/image_sampler.h"
 #include "render/image_writer.h"
 #include "render/render_scene.h"
 #include "render/texture_cache.h"
@@ -48,7 +49,7 @@ struct RenderOverrides {
   std::string outputType;                // -file_type
 };
 
-class Renderer final : public RenderHandler, private plugins::RenderServices {
+class Renderer final : public RenderHandler, private plugins::RenderServices, private SampleSource {
  public:
   explicit Renderer(plugins::ShaderHost& shaders);
   bool render(const db::Database& db, const db::StoredElement& root, const db::StoredElement& cameraInstance,
@@ -68,6 +69,9 @@ class Renderer final : public RenderHandler, private plugins::RenderServices {
   bool traceSecondary(void* result, void* state, int kind, const float* direction) override;
   bool lookupTexture(unsigned texture, void* state, const float* coord, int channels, float* out) override;
   bool traceEye(void* result, void* state, const float* origin, const float* direction) override;
+  // SampleSource: an eye ray through the lens shaders, for the image sampler.
+  bool sample(float x, float y, float rgba[4]) override;
+  void batchDone() override;  // adds this thread's ray counts to the statistics
   // Traces a ray and shades what it hits (or the environment). `parent` is the state of
   // the shader that spawned it (null for eye rays).
   bool trace(const Ray& ray, miState* parent, int kind, miColor* result, float rasterX, float rasterY);
@@ -93,6 +97,7 @@ class Renderer final : public RenderHandler, private plugins::RenderServices {
   miOptions* options_ = nullptr;
   plugins::BoundList environment_;
   plugins::BoundList lens_;  // the camera's lens shaders: eye rays go through them
+  const CameraModel* eyeCamera_ = nullptr;  // during the pixel loop
   ImageBuffer image_;
   RenderStatistics stats_;
   std::chrono::steady_clock::time_point lastRenderEnd_ = std::chrono::steady_clock::now();

@@ -1,0 +1,235 @@
+#include "render/image_sampler.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <vector>
+
+#include <tbb/parallel_for.h>
+
+#include "render/sample_pattern.h"
+
+namespace sandray::render {
+namespace {
+
+// A point's state: not yet known, traced, or interpolated by a cell of size 2^(s - kInterpolated).
+constexpr uint8_t kEmpty = 0, kTraced = 1, kInterpolated = 2;
+
+int log2Of(int power) {
+  int l = 0;
+  while ((1 << l) < power) ++l;
+  return l;
+}
+
+// Rows [base, base + rows) of the window's lattice.
+class LatticeRows {
+ public:
+  explicit LatticeRows(int width) : width_(width) {}
+  float* color(int i, int j) { return &colors_[(size_t(j - base_) * width_ + i) * 4]; }
+  uint8_t& state(int i, int j) { return states_[size_t(j - base_) * width_ + i]; }
+  void extendTo(int lastRow) {
+    int rows = lastRow - base_ + 1;
+    if (rows <= rows_) return;
+    rows_ = rows;
+    colors_.resize(size_t(rows_) * width_ * 4, 0.0f);
+    states_.resize(size_t(rows_) * width_, kEmpty);
+  }
+  void dropBelow(int row) {
+    int drop = std::min(row - base_, rows_);
+    if (drop <= 0) return;
+    colors_.erase(colors_.begin(), colors_.begin() + ptrdiff_t(drop) * width_ * 4);
+    states_.erase(states_.begin(), states_.begin() + ptrdiff_t(drop) * width_);
+    base_ += drop;
+    rows_ -= drop;
+  }
+
+ private:
+  int width_;
+  int base_ = 0, rows_ = 0;
+  std::vector<float> colors_;
+  std::vector<uint8_t> states_;
+};
+
+class AdaptiveSampler {
+ public:
+  AdaptiveSampler(const SamplingSettings& s, SampleSource& source)
+      : settings_(s), source_(source), lattice_(0) {
+    maxLevel_ = std::clamp(s.maxLevel, kMinSampleLevel, kMaxSampleLevel);
+    minLevel_ = std::clamp(s.minLevel, kMinSampleLevel, maxLevel_);
+    int evalLevel = std::max(0, maxLevel_);
+    side_ = 1 << evalLevel;
+    spacing_ = 1.0f / side_;
+    tracedStep_ = 1 << (evalLevel - maxLevel_);
+    cell_ = 1 << (evalLevel - minLevel_);
+    windowX_ = std::max(0, s.x1 - s.x0) * side_;
+    windowY_ = std::max(0, s.y1 - s.y0) * side_;
+    cellsX_ = (windowX_ + cell_ - 1) / cell_;
+    cellsY_ = (windowY_ + cell_ - 1) / cell_;
+    nx_ = cellsX_ * cell_ + 1;
+    lattice_ = LatticeRows(nx_);
+  }
+
+  uint64_t run(float* pixels, int imageWidth, ProgressBar* progress) {
+    if (windowX_ == 0 || windowY_ == 0) return 0;
+    filterTaps(settings_.filter.width, tapsX_, firstTapX_);
+    filterTaps(settings_.filter.height, tapsY_, firstTapY_);
+    // A band is worked on at once: enough cell rows for the threads, few enough to keep
+    // memory to a strip of the image. Even, so both halves of a band are the same size.
+    int band = std::max(8, (64 + cell_ - 1) / cell_);
+    band += band & 1;
+    int pixelRows = settings_.y1 - settings_.y0, nextPixelRow = 0;
+    for (int cy0 = 0; cy0 < cellsY_; cy0 += band) {
+      int cy1 = std::min(cellsY_, cy0 + band);
+      lattice_.extendTo(cy1 * cell_);
+      for (int parity = 0; parity < 2; ++parity) {
+        int rows = (cy1 - cy0 - parity + 1) / 2;
+        tbb::parallel_for(0, rows, [&](int r) {
+          int cy = cy0 + parity + 2 * r;
+          uint64_t taken = 0;
+          for (int cx = 0; cx < cellsX_; ++cx) sampleCell(cx * cell_, cy * cell_, cell_, taken);
+          samples_ += taken;
+          source_.batchDone();
+        });
+      }
+      // Points on the band's lower edge may still be refined by the next band.
+      int finalRow = cy1 == cellsY_ ? cy1 * cell_ : cy1 * cell_ - 1;
+      int readyRows = nextPixelRow;
+      while (readyRows < pixelRows && lastRowFor(readyRows) <= finalRow) ++readyRows;
+      tbb::parallel_for(nextPixelRow, readyRows, [&](int p) {
+        filterRow(p, pixels, imageWidth);
+        if (progress) progress->advance();
+      });
+      nextPixelRow = readyRows;
+      if (nextPixelRow < pixelRows) lattice_.dropBelow(std::max(0, nextPixelRow * side_ + firstTapY_));
+    }
+    return samples_;
+  }
+
+ private:
+  // The lattice offsets (from a pixel's first point) within the filter's reach, and their weights.
+  void filterTaps(float support, std::vector<float>& weights, int& first) const {
+    float r = 0.5f * support;
+    first = static_cast<int>(std::ceil((0.5f - r) / spacing_ - 0.5f));
+    int last = static_cast<int>(std::floor((0.5f + r) / spacing_ - 0.5f));
+    weights.clear();
+    for (int k = first; k <= last; ++k) weights.push_back(settings_.filter.weight1d((k + 0.5f) * spacing_ - 0.5f, support));
+  }
+  int lastRowFor(int pixelRow) const {
+    return std::min(pixelRow * side_ + firstTapY_ + int(tapsY_.size()) - 1, windowY_ - 1);
+  }
+
+  void trace(int i, int j, uint64_t& taken) {
+    uint8_t& state = lattice_.state(i, j);
+    if (state == kTraced) return;
+    float jitterScale = settings_.jitter * tracedStep_ * spacing_;
+    float x = settings_.x0 + (i + 0.5f) * spacing_, y = settings_.y0 + (j + 0.5f) * spacing_;
+    if (jitterScale > 0) {
+      x += (sampleRandom(i, j, 0, 0) - 0.5f) * jitterScale;
+      y += (sampleRandom(i, j, 0, 1) - 0.5f) * jitterScale;
+    }
+    float* c = lattice_.color(i, j);
+    float rgba[4] = {0, 0, 0, 0};
+    if (!source_.sample(x, y, rgba)) rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0;
+    std::copy(rgba, rgba + 4, c);
+    state = kTraced;
+    ++taken;
+  }
+
+  bool differs(int i0, int j0, int s) {
+    const float* c[4] = {lattice_.color(i0, j0), lattice_.color(i0 + s, j0), lattice_.color(i0, j0 + s),
+                         lattice_.color(i0 + s, j0 + s)};
+    for (int k = 0; k < 4; ++k) {
+      float lo = std::min({c[0][k], c[1][k], c[2][k], c[3][k]}), hi = std::max({c[0][k], c[1][k], c[2][k], c[3][k]});
+      if (hi - lo > settings_.contrast[k]) return true;
+    }
+    return false;
+  }
+
+  void sampleCell(int i0, int j0, int s, uint64_t& taken) {
+    if (s == cell_ && s == 1) {
+      // Cells of one lattice step that cannot be split (`samples n n`): their far corners
+      // belong to the next cells, and the window's last points are the near corners of the
+      // last cells, so each traces one point.
+      if (i0 < windowX_ && j0 < windowY_) trace(i0, j0, taken);
+      return;
+    }
+    trace(i0, j0, taken);
+    trace(i0 + s, j0, taken);
+    trace(i0, j0 + s, taken);
+    trace(i0 + s, j0 + s, taken);
+    if (s > tracedStep_ && differs(i0, j0, s)) {
+      int h = s / 2;
+      for (int q = 0; q < 4; ++q) sampleCell(i0 + (q & 1) * h, j0 + (q >> 1) * h, h, taken);
+      return;
+    }
+    fill(i0, j0, s);
+  }
+
+  // Points inside an unsplit cell are interpolated from its corners; a point on an edge
+  // shared with a finer cell keeps the finer cell's value.
+  void fill(int i0, int j0, int s) {
+    if (s == 1) return;
+    const uint8_t mark = static_cast<uint8_t>(kInterpolated + log2Of(s));
+    float c00[4], c10[4], c01[4], c11[4];
+    std::copy_n(lattice_.color(i0, j0), 4, c00);
+    std::copy_n(lattice_.color(i0 + s, j0), 4, c10);
+    std::copy_n(lattice_.color(i0, j0 + s), 4, c01);
+    std::copy_n(lattice_.color(i0 + s, j0 + s), 4, c11);
+    for (int j = j0; j <= j0 + s; ++j)
+      for (int i = i0; i <= i0 + s; ++i) {
+        uint8_t& state = lattice_.state(i, j);
+        if (state == kTraced || (state != kEmpty && state <= mark)) continue;
+        float t = float(i - i0) / s, u = float(j - j0) / s;
+        float* c = lattice_.color(i, j);
+        for (int k = 0; k < 4; ++k)
+          c[k] = (1 - t) * (1 - u) * c00[k] + t * (1 - u) * c10[k] + (1 - t) * u * c01[k] + t * u * c11[k];
+        state = mark;
+      }
+  }
+
+  void filterRow(int p, float* pixels, int imageWidth) {
+    int width = settings_.x1 - settings_.x0;
+    for (int px = 0; px < width; ++px) {
+      double sum[4] = {0, 0, 0, 0}, weights = 0;
+      for (size_t ty = 0; ty < tapsY_.size(); ++ty) {
+        int j = p * side_ + firstTapY_ + int(ty);
+        if (j < 0 || j >= windowY_ || tapsY_[ty] == 0) continue;
+        for (size_t tx = 0; tx < tapsX_.size(); ++tx) {
+          int i = px * side_ + firstTapX_ + int(tx);
+          if (i < 0 || i >= windowX_) continue;
+          float w = tapsY_[ty] * tapsX_[tx];
+          if (w == 0) continue;
+          const float* c = lattice_.color(i, j);
+          for (int k = 0; k < 4; ++k) sum[k] += double(w) * c[k];
+          weights += w;
+        }
+      }
+      float* out = &pixels[(size_t(settings_.y0 + p) * imageWidth + settings_.x0 + px) * 4];
+      const float* own = lattice_.color(px * side_ + side_ / 2, p * side_ + side_ / 2);
+      for (int k = 0; k < 4; ++k) out[k] = std::fabs(weights) > 1e-12 ? static_cast<float>(sum[k] / weights) : own[k];
+    }
+  }
+
+  const SamplingSettings& settings_;
+  SampleSource& source_;
+  int minLevel_ = 0, maxLevel_ = 0;
+  int side_ = 1;          // lattice points per pixel side at the filter's level, max(0, max)
+  float spacing_ = 1;     // pixels between lattice points
+  int tracedStep_ = 1;    // lattice steps between points of the `max` level
+  int cell_ = 1;          // lattice steps per side of a `min` cell
+  int windowX_ = 0, windowY_ = 0, cellsX_ = 0, cellsY_ = 0, nx_ = 0;
+  LatticeRows lattice_;
+  std::vector<float> tapsX_, tapsY_;
+  int firstTapX_ = 0, firstTapY_ = 0;
+  std::atomic<uint64_t> samples_{0};
+};
+
+}  // namespace
+
+uint64_t sampleImage(const SamplingSettings& settings, SampleSource& source, float* pixels, int imageWidth,
+                     ProgressBar* progress) {
+  AdaptiveSampler sampler(settings, source);
+  return sampler.run(pixels, imageWidth, progress);
+}
+
+}  // namespace sandray::render

@@ -1,0 +1,50 @@
+// mental ray's adaptive sampling: `samples min max` and `contrast r g b a`.
+//
+// Samples lie on a lattice. Level n has 2^n points per pixel side (negative n: one point
+// per 2^-n pixels). The window is cut into cells the size of the `min` lattice; a cell
+// whose four corner samples differ by more than `contrast` in any channel is split into
+// four, down to the `max` lattice. A cell that is not split fills the finer lattice
+// points inside it by bilinear interpolation of its corners. The pixel filter then
+// gathers the lattice points of level max(0, max) around each pixel.
+//
+// A sample's position and colour depend only on its lattice point, and the order in which
+// cells are worked on is fixed (cell rows of even index, then odd, band by band): the image
+// does not depend on the number of threads. Only a band of lattice rows is held at a
+// time, plus the filter's reach, so memory grows with the width, not the image.
+#pragma once
+
+#include <cstdint>
+
+#include "render/pixel_filter.h"
+#include "render/progress_bar.h"
+
+namespace sandray::render {
+
+struct SamplingSettings {
+  int minLevel = -2, maxLevel = 0;         // mental ray's defaults
+  float contrast[4] = {0.1f, 0.1f, 0.1f, 0.1f};
+  float jitter = 0;                        // 0..1 of the finest sample spacing
+  PixelFilter filter;
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;      // the window: pixels [x0, x1) x [y0, y1)
+};
+
+// Levels are clamped to this range: level 4 is 256 samples per pixel.
+constexpr int kMinSampleLevel = -6, kMaxSampleLevel = 4;
+
+class SampleSource {
+ public:
+  virtual ~SampleSource() = default;
+  // The colour through raster position (x, y), rgba; false for nothing (black, alpha 0).
+  // Called from several threads at once.
+  virtual bool sample(float x, float y, float rgba[4]) = 0;
+  // Called on a render thread after each row of cells it sampled.
+  virtual void batchDone() {}
+};
+
+// Renders the window into `pixels` (imageWidth x rows, rgba floats, row-major; pixels
+// outside the window are left alone). Runs on the calling TBB arena. Returns the number
+// of samples taken. `progress` advances once per pixel row; it may be null.
+uint64_t sampleImage(const SamplingSettings& settings, SampleSource& source, float* pixels, int imageWidth,
+                     ProgressBar* progress);
+
+}  // namespace sandray::render

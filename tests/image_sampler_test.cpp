@@ -1,0 +1,187 @@
+// The adaptive image sampler against images known in closed form: where it samples,
+// how many samples it takes, and what the pixels come out as.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <functional>
+#include <vector>
+
+#include <tbb/task_arena.h>
+
+#include "render/image_sampler.h"
+
+namespace sandray::render {
+namespace {
+
+// An image given as a function of the raster position.
+class FunctionSource : public SampleSource {
+ public:
+  explicit FunctionSource(std::function<float(float, float)> f) : f_(std::move(f)) {}
+  bool sample(float x, float y, float rgba[4]) override {
+    ++count;
+    float v = f_(x, y);
+    rgba[0] = rgba[1] = rgba[2] = v;
+    rgba[3] = 1;
+    return true;
+  }
+  std::atomic<uint64_t> count{0};
+
+ private:
+  std::function<float(float, float)> f_;
+};
+
+constexpr int kSize = 32;
+
+std::vector<float> render(const SamplingSettings& s, SampleSource& source, int threads = 2) {
+  std::vector<float> pixels(size_t(kSize) * kSize * 4, -1.0f);
+  tbb::task_arena arena(threads);
+  arena.execute([&] { sampleImage(s, source, pixels.data(), kSize, nullptr); });
+  return pixels;
+}
+
+SamplingSettings settings(int minLevel, int maxLevel) {
+  SamplingSettings s;
+  s.minLevel = minLevel;
+  s.maxLevel = maxLevel;
+  s.x1 = s.y1 = kSize;
+  return s;
+}
+
+// A slanted edge: 1 on one side of the line, 0 on the other.
+float edge(float x, float y) { return 0.31f * x + 0.95f * y > 14.3f ? 1.0f : 0.0f; }
+
+// The part of pixel (px, py) the edge's bright side covers, by midpoint integration on a
+// 256 x 256 grid: the exact coverage to within 1/256 along the edge.
+float coverage(int px, int py) {
+  int in = 0;
+  for (int j = 0; j < 256; ++j)
+    for (int i = 0; i < 256; ++i) in += edge(px + (i + 0.5f) / 256, py + (j + 0.5f) / 256) > 0 ? 1 : 0;
+  return in / 65536.0f;
+}
+
+TEST(ImageSampler, OneSamplePerPixelAtTheCentre) {
+  FunctionSource source([](float x, float y) { return x * 100 + y; });
+  std::vector<float> im = render(settings(0, 0), source);
+  EXPECT_EQ(source.count.load(), uint64_t(kSize * kSize));
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) ASSERT_FLOAT_EQ(im[(y * kSize + x) * 4], (x + 0.5f) * 100 + y + 0.5f);
+}
+
+TEST(ImageSampler, UniformLevelTwoAveragesSixteenStrata) {
+  FunctionSource source(edge);
+  std::vector<float> im = render(settings(2, 2), source);
+  EXPECT_EQ(source.count.load(), uint64_t(16 * kSize * kSize));
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      float expected = 0;
+      for (int k = 0; k < 16; ++k) expected += edge(x + (k % 4 + 0.5f) / 4, y + (k / 4 + 0.5f) / 4) / 16;
+      ASSERT_FLOAT_EQ(im[(y * kSize + x) * 4], expected) << x << "," << y;
+    }
+}
+
+// A straight edge cannot pass through a cell whose corners all lie on one side, so refining
+// where corners differ finds every edge cell: adaptive -2..2 gives the uniform 16-sample image
+// with a fraction of the samples.
+TEST(ImageSampler, AdaptiveRefinementMatchesUniformSamplingAtAnEdge) {
+  FunctionSource uniformSource(edge), adaptiveSource(edge);
+  std::vector<float> uniform = render(settings(2, 2), uniformSource);
+  std::vector<float> adaptive = render(settings(-2, 2), adaptiveSource);
+  double squaredError = 0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      ASSERT_FLOAT_EQ(adaptive[(y * kSize + x) * 4], uniform[(y * kSize + x) * 4]) << x << "," << y;
+      double e = adaptive[(y * kSize + x) * 4] - coverage(x, y);
+      squaredError += e * e;
+    }
+  EXPECT_LT(std::sqrt(squaredError / (kSize * kSize)), 0.03);  // against the exact coverage
+  EXPECT_LT(adaptiveSource.count.load(), uniformSource.count.load() / 3);
+}
+
+TEST(ImageSampler, FlatRegionsTakeOneSamplePerMinCell) {
+  FunctionSource source([](float, float) { return 0.5f; });
+  std::vector<float> im = render(settings(-2, 2), source);
+  EXPECT_EQ(source.count.load(), uint64_t((kSize / 4 + 1) * (kSize / 4 + 1)));  // the corners of 4x4-pixel cells
+  for (int i = 0; i < kSize * kSize; ++i) ASSERT_FLOAT_EQ(im[i * 4], 0.5f);
+}
+
+// Below the contrast the corners are interpolated bilinearly, which reproduces a linear ramp.
+TEST(ImageSampler, InterpolationBelowTheContrastReproducesARamp) {
+  auto ramp = [](float x, float y) { return 0.004f * x + 0.002f * y; };
+  FunctionSource source(ramp);
+  std::vector<float> im = render(settings(-2, 0), source);
+  EXPECT_EQ(source.count.load(), uint64_t((kSize / 4 + 1) * (kSize / 4 + 1)));
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) ASSERT_NEAR(im[(y * kSize + x) * 4], ramp(x + 0.5f, y + 0.5f), 1e-6);
+}
+
+TEST(ImageSampler, ContrastDecidesWhereToRefine) {
+  auto ramp = [](float x, float) { return 0.04f * x; };  // 0.16 across a 4-pixel cell
+  FunctionSource coarse(ramp), fine(ramp);
+  SamplingSettings loose = settings(-2, 0), tight = settings(-2, 0);
+  for (float& c : loose.contrast) c = 0.2f;
+  for (float& c : tight.contrast) c = 0.1f;
+  render(loose, coarse);
+  render(tight, fine);
+  EXPECT_EQ(coarse.count.load(), uint64_t((kSize / 4 + 1) * (kSize / 4 + 1)));
+  // Split once: the corners of 2-pixel cells differ by 0.08, within the contrast.
+  EXPECT_EQ(fine.count.load(), uint64_t((kSize / 2 + 1) * (kSize / 2 + 1)));
+}
+
+// The price of starting coarse: a line thinner than the min cell falls between its corners.
+TEST(ImageSampler, ALineThinnerThanTheMinCellIsMissed) {
+  auto line = [](float x, float) { return x > 9.3f && x < 9.5f ? 1.0f : 0.0f; };
+  FunctionSource coarse(line), fine(line);
+  std::vector<float> missed = render(settings(-2, 2), coarse);
+  std::vector<float> found = render(settings(2, 2), fine);
+  float missedSum = 0, foundSum = 0;
+  for (int y = 0; y < kSize; ++y) {
+    missedSum += missed[(y * kSize + 9) * 4];
+    foundSum += found[(y * kSize + 9) * 4];
+  }
+  EXPECT_EQ(missedSum, 0.0f);
+  EXPECT_NEAR(foundSum / kSize, 0.25f, 1e-6);  // one of the four sample columns lands on it
+}
+
+TEST(ImageSampler, NegativeLevelsShareOneSampleAmongPixels) {
+  FunctionSource source([](float x, float) { return x; });
+  std::vector<float> im = render(settings(-1, -1), source);
+  EXPECT_EQ(source.count.load(), uint64_t((kSize / 2 + 1) * (kSize / 2 + 1)));
+  // Even pixels hold a sample at their centre, odd ones the mean of their neighbours: x + 0.5 either way.
+  for (int x = 0; x < kSize; ++x) ASSERT_NEAR(im[x * 4], x + 0.5f, 1e-5);
+}
+
+TEST(ImageSampler, ImagesDoNotDependOnTheThreads) {
+  SamplingSettings s = settings(-2, 2);
+  s.jitter = 1;
+  s.filter = PixelFilter::named("mitchell", nullptr);
+  FunctionSource a(edge), b(edge);
+  EXPECT_EQ(render(s, a, 1), render(s, b, 2));
+  EXPECT_EQ(a.count.load(), b.count.load());
+}
+
+TEST(ImageSampler, OnlyTheWindowIsRendered) {
+  SamplingSettings s = settings(0, 0);
+  s.x0 = 4, s.x1 = 10, s.y0 = 20, s.y1 = 21;
+  FunctionSource source([](float, float) { return 2.0f; });
+  std::vector<float> im = render(s, source);
+  EXPECT_EQ(source.count.load(), 6u);
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x)
+      ASSERT_EQ(im[(y * kSize + x) * 4], (y == 20 && x >= 4 && x < 10) ? 2.0f : -1.0f) << x << "," << y;
+}
+
+TEST(ImageSampler, WideFiltersBlurAStepSymmetrically) {
+  SamplingSettings s = settings(0, 0);
+  s.filter = PixelFilter::named("gauss", nullptr);  // width 3: a pixel and its neighbours
+  FunctionSource source([](float x, float) { return x < 16 ? 0.0f : 1.0f; });
+  std::vector<float> im = render(s, source);
+  const int row = 10 * kSize;
+  EXPECT_FLOAT_EQ(im[(row + 14) * 4], 0.0f);
+  EXPECT_NEAR(im[(row + 15) * 4] + im[(row + 16) * 4], 1.0f, 1e-6);
+  EXPECT_GT(im[(row + 15) * 4], 0.0f);
+  EXPECT_FLOAT_EQ(im[(row + 17) * 4], 1.0f);
+}
+
+}  // namespace
+}  // namespace sandray::render
