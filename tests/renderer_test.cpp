@@ -107,6 +107,28 @@ TEST(Renderer, FaceCullsTheSideItNames) {
   EXPECT_FLOAT_EQ(r.pixel(7, 8)[3], 0.0f);
 }
 
+// The geometric normal goes through the instance transform: a quad wound to face +Y in its
+// object space, turned by its instance to face +Z (the camera), is a front face.
+TEST(Renderer, GeometricNormalsFollowTheInstanceTransform) {
+  RenderSession session;
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"front\" samples 0 0 face front end options\n"
+                   "options \"back\" samples 0 0 face back end options\n"
+                   "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 8 8 end camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+                   "material \"m\" \"t_uv\" () end material\n"
+                   "object \"quad\" group -3 0 2 3 0 2 3 0 -2 -3 0 -2 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "instance \"q\" \"quad\" material \"m\" transform 1 0 0 0 0 0 -1 0 0 1 0 0 0 0 0 1 end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"front\"\n");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  const std::vector<float>& im = session.renderer.image().pixels;
+  EXPECT_FLOAT_EQ(im[(4 * 8 + 4) * 4 + 3], 1.0f);  // seen from the front
+  EXPECT_FLOAT_EQ(im[(4 * 8 + 4) * 4 + 2], 1.0f);  // normal.z, facing the camera
+  session.run.text("render \"root\" \"cam_i\" \"back\"\n", "back.mi");
+  EXPECT_FLOAT_EQ(session.renderer.image().pixels[(4 * 8 + 4) * 4 + 3], 0.0f);  // culled
+}
+
 TEST(Renderer, RendersAreDeterministicAndIncremental) {
   RenderRun r(false);
   std::vector<float> first = r.renderer.image().pixels;

@@ -86,7 +86,7 @@ class AdaptiveSampler {
         tbb::parallel_for(0, rows, [&](int r) {
           int cy = cy0 + parity + 2 * r;
           uint64_t taken = 0;
-          for (int cx = 0; cx < cellsX_; ++cx) sampleCell(cx * cell_, cy * cell_, cell_, taken);
+          sampleRow(cy, taken);
           samples_ += taken;
           source_.batchDone();
         });
@@ -118,21 +118,59 @@ class AdaptiveSampler {
     return std::min(pixelRow * side_ + firstTapY_ + int(tapsY_.size()) - 1, windowY_ - 1);
   }
 
-  void trace(int i, int j, uint64_t& taken) {
-    uint8_t& state = lattice_.state(i, j);
-    if (state == kTraced) return;
+  // Traces the points of `batch` (`pairs` lattice i j pairs) not traced yet, together.
+  void trace(const int* batch, size_t pairs, uint64_t& taken) {
+    thread_local std::vector<float> xy, rgba;
+    thread_local std::vector<uint8_t> answered;
+    thread_local std::vector<int> todo;
+    todo.clear();
+    xy.clear();
     float jitterScale = settings_.jitter * tracedStep_ * spacing_;
-    float x = settings_.x0 + (i + 0.5f) * spacing_, y = settings_.y0 + (j + 0.5f) * spacing_;
-    if (jitterScale > 0) {
-      x += (sampleRandom(i, j, 0, 0) - 0.5f) * jitterScale;
-      y += (sampleRandom(i, j, 0, 1) - 0.5f) * jitterScale;
+    for (size_t k = 0; k < pairs; ++k) {
+      int i = batch[2 * k], j = batch[2 * k + 1];
+      uint8_t& state = lattice_.state(i, j);
+      if (state == kTraced) continue;
+      state = kTraced;  // also keeps a point listed twice from being traced twice
+      float x = settings_.x0 + (i + 0.5f) * spacing_, y = settings_.y0 + (j + 0.5f) * spacing_;
+      if (jitterScale > 0) {
+        x += (sampleRandom(i, j, 0, 0) - 0.5f) * jitterScale;
+        y += (sampleRandom(i, j, 0, 1) - 0.5f) * jitterScale;
+      }
+      todo.insert(todo.end(), {i, j});
+      xy.insert(xy.end(), {x, y});
     }
-    float* c = lattice_.color(i, j);
-    float rgba[4] = {0, 0, 0, 0};
-    if (!source_.sample(x, y, rgba)) rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0;
-    std::copy(rgba, rgba + 4, c);
-    state = kTraced;
-    ++taken;
+    int count = int(todo.size() / 2);
+    if (count == 0) return;
+    rgba.assign(size_t(count) * 4, 0.0f);
+    answered.assign(size_t(count), 0);
+    source_.sampleMany(count, xy.data(), rgba.data(), answered.data());
+    for (int k = 0; k < count; ++k) {
+      float* c = lattice_.color(todo[2 * k], todo[2 * k + 1]);
+      if (answered[k])
+        std::copy_n(&rgba[size_t(k) * 4], 4, c);
+      else
+        std::fill_n(c, 4, 0.0f);
+    }
+    taken += uint64_t(count);
+  }
+
+  // One row of `min` cells: their corners traced together, then each cell refined.
+  void sampleRow(int cy, uint64_t& taken) {
+    thread_local std::vector<int> batch;
+    batch.clear();
+    int j0 = cy * cell_;
+    if (cell_ == 1) {
+      // Cells of one lattice step that cannot be split (`samples n n`): their far corners
+      // belong to the next cells, and the window's last points are the near corners of the
+      // last cells, so each cell traces one point.
+      if (j0 >= windowY_) return;
+      for (int i = 0; i < windowX_; ++i) batch.insert(batch.end(), {i, j0});
+      trace(batch.data(), batch.size() / 2, taken);
+      return;
+    }
+    for (int cx = 0; cx <= cellsX_; ++cx) batch.insert(batch.end(), {cx * cell_, j0, cx * cell_, j0 + cell_});
+    trace(batch.data(), batch.size() / 2, taken);
+    for (int cx = 0; cx < cellsX_; ++cx) refine(cx * cell_, j0, cell_, taken);
   }
 
   bool differs(int i0, int j0, int s) {
@@ -145,21 +183,13 @@ class AdaptiveSampler {
     return false;
   }
 
-  void sampleCell(int i0, int j0, int s, uint64_t& taken) {
-    if (s == cell_ && s == 1) {
-      // Cells of one lattice step that cannot be split (`samples n n`): their far corners
-      // belong to the next cells, and the window's last points are the near corners of the
-      // last cells, so each traces one point.
-      if (i0 < windowX_ && j0 < windowY_) trace(i0, j0, taken);
-      return;
-    }
-    trace(i0, j0, taken);
-    trace(i0 + s, j0, taken);
-    trace(i0, j0 + s, taken);
-    trace(i0 + s, j0 + s, taken);
+  // A cell whose corners are traced: split where they differ, else interpolated.
+  void refine(int i0, int j0, int s, uint64_t& taken) {
     if (s > tracedStep_ && differs(i0, j0, s)) {
       int h = s / 2;
-      for (int q = 0; q < 4; ++q) sampleCell(i0 + (q & 1) * h, j0 + (q >> 1) * h, h, taken);
+      const int midpoints[10] = {i0 + h, j0, i0, j0 + h, i0 + h, j0 + h, i0 + s, j0 + h, i0 + h, j0 + s};
+      trace(midpoints, 5, taken);
+      for (int q = 0; q < 4; ++q) refine(i0 + (q & 1) * h, j0 + (q >> 1) * h, h, taken);
       return;
     }
     fill(i0, j0, s);
@@ -225,6 +255,10 @@ class AdaptiveSampler {
 };
 
 }  // namespace
+
+void SampleSource::sampleMany(int count, const float* xy, float* rgba, uint8_t* answered) {
+  for (int k = 0; k < count; ++k) answered[k] = sample(xy[2 * k], xy[2 * k + 1], rgba + 4 * k) ? 1 : 0;
+}
 
 uint64_t sampleImage(const SamplingSettings& settings, SampleSource& source, float* pixels, int imageWidth,
                      ProgressBar* progress) {

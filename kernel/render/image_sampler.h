@@ -37,6 +37,9 @@ class SampleSource {
   // The colour through raster position (x, y), rgba; false for nothing (black, alpha 0).
   // Called from several threads at once.
   virtual bool sample(float x, float y, float rgba[4]) = 0;
+  // Several positions at once (x y pairs), colours into `rgba` (4 each), `answered` 1 or 0
+  // each. The default calls sample() for each; a source may trace them together.
+  virtual void sampleMany(int count, const float* xy, float* rgba, uint8_t* answered);
   // Called on a render thread after each row of cells it sampled.
   virtual void batchDone() {}
 };

@@ -48,11 +48,6 @@ float surfaceOffset(const Vec3& p, double incomingLength) {
   return scale * 64 * FLT_EPSILON;
 }
 
-Vec3 vertex(const Mesh& mesh, uint32_t i) {
-  const float* p = mesh.positions.data() + size_t(i) * 4;
-  return {p[0], p[1], p[2]};
-}
-
 // The camera's `output` statements: [data type] [file type] file name.
 struct Output {
   OutputSettings settings;
@@ -359,15 +354,7 @@ bool Renderer::sample(float x, float y, float rgba[4]) {
     ls.raster_y = y;
     answered = shaders_.run(lens_, &color, &ls);
   }
-  if (!answered) return false;  // nothing: black, alpha 0
-  const float col[4] = {color.r, color.g, color.b, color.a};
-  for (float f : col)
-    if (!std::isfinite(f)) {
-      ++tLocal.badSamples;
-      return false;
-    }
-  std::copy(col, col + 4, rgba);
-  return true;
+  return answered && finiteSample(color, rgba);  // nothing: black, alpha 0
 }
 
 void Renderer::batchDone() {
@@ -408,11 +395,9 @@ bool Renderer::shadeEnvironment(const Ray& ray, miState* parent, miColor* result
   return shaders_.run(environment_, result, &state);
 }
 
-bool Renderer::trace(const Ray& ray, miState* parent, int kind, miColor* result, float rasterX, float rasterY) {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
+namespace {
+RTCRayHit rayHitFor(const Ray& ray) {
   RTCRayHit rh;
-  std::memset(&rh, 0, sizeof rh);
   rh.ray.org_x = ray.origin.x;
   rh.ray.org_y = ray.origin.y;
   rh.ray.org_z = ray.origin.z;
@@ -421,22 +406,68 @@ bool Renderer::trace(const Ray& ray, miState* parent, int kind, miColor* result,
   rh.ray.dir_z = ray.direction.z;
   rh.ray.tnear = ray.tnear;
   rh.ray.tfar = ray.tfar;
+  rh.ray.time = 0;
   rh.ray.mask = 0xffffffffu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+}  // namespace
+
+bool Renderer::trace(const Ray& ray, miState* parent, int kind, miColor* result, float rasterX, float rasterY) {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh = rayHitFor(ray);
+  rtcIntersect1(scene_->top(), &context, &rh);
+  return shadeHit(ray, rh, parent, kind, result, rasterX, rasterY);
+}
+
+void Renderer::sampleMany(int count, const float* xy, float* rgba, uint8_t* answered) {
+  if (!lens_.empty()) return SampleSource::sampleMany(count, xy, rgba, answered);
+  // Eye rays of neighbouring samples are coherent: Embree traces them together as packets.
+  thread_local std::vector<RTCRayHit> hits;
+  thread_local std::vector<Ray> rays;
+  hits.resize(size_t(count));
+  rays.resize(size_t(count));
+  for (int k = 0; k < count; ++k) {
+    rays[k] = eyeCamera_->primaryRay(xy[2 * k], xy[2 * k + 1]);
+    hits[k] = rayHitFor(rays[k]);
+  }
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcIntersect1M(scene_->top(), &context, hits.data(), static_cast<unsigned>(count), sizeof(RTCRayHit));
+  tLocal.eyeRays += uint64_t(count);
+  for (int k = 0; k < count; ++k) {
+    miColor color{0, 0, 0, 0};
+    answered[k] = shadeHit(rays[k], hits[k], nullptr, miRAY_EYE, &color, xy[2 * k], xy[2 * k + 1]) &&
+                  finiteSample(color, rgba + 4 * k);
+  }
+}
+
+bool Renderer::finiteSample(const miColor& color, float rgba[4]) {
+  const float col[4] = {color.r, color.g, color.b, color.a};
+  for (float f : col)
+    if (!std::isfinite(f)) {
+      ++tLocal.badSamples;
+      return false;
+    }
+  std::copy(col, col + 4, rgba);
+  return true;
+}
+
+bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, miState* parent, int kind, miColor* result, float rasterX,
+                        float rasterY) {
   // `face front` or `face back` (options, or the instance's own) skips hits on the other side.
   const SceneInstance* hitInstance = nullptr;
-  Vec3 a, b, c, geometric;
+  Vec3 geometric;
   for (int culled = 0;; ++culled) {
-    rtcIntersect1(scene_->top(), &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return shadeEnvironment(ray, parent, result);
     hitInstance = &scene_->instances()[rh.hit.instID[0]];
-    const Mesh& m = *hitInstance->mesh;
-    uint32_t p = rh.hit.primID;
-    a = vertex(m, m.indices[size_t(p) * 3]);
-    b = vertex(m, m.indices[size_t(p) * 3 + 1]);
-    c = vertex(m, m.indices[size_t(p) * 3 + 2]);
-    geometric = normalToWorld(hitInstance->worldToLocal, cross(sub(b, a), sub(c, a)));
+    // Embree's geometric normal, cross(v1 - v0, v2 - v0), is in the object's space.
+    geometric = normalToWorld(hitInstance->worldToLocal, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
     char face = hitInstance->face ? hitInstance->face : (options_ ? options_->face : 'a');
     bool back = dot(geometric, ray.direction) > 0;
     if (culled >= 64 || face == 'a' || face == 0 || (face == 'f' && !back) || (face == 'b' && back)) break;
@@ -444,13 +475,20 @@ bool Renderer::trace(const Ray& ray, miState* parent, int kind, miColor* result,
     rh.ray.tfar = ray.tfar;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcIntersect1(scene_->top(), &context, &rh);
   }
   ++tLocal.hits;
   const SceneInstance& si = *hitInstance;
   const Mesh& mesh = *si.mesh;
   uint32_t prim = rh.hit.primID;
-  uint32_t i0 = mesh.indices[size_t(prim) * 3], i1 = mesh.indices[size_t(prim) * 3 + 1],
-           i2 = mesh.indices[size_t(prim) * 3 + 2];
+  uint32_t i0 = 0, i1 = 0, i2 = 0;  // the vertices, read only when there is per-vertex data
+  if (!mesh.normals.empty() || !mesh.uvs.empty()) {
+    i0 = mesh.indices[size_t(prim) * 3];
+    i1 = mesh.indices[size_t(prim) * 3 + 1];
+    i2 = mesh.indices[size_t(prim) * 3 + 2];
+  }
   float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
   Vec3 shading = geometric;
   if (!mesh.normals.empty()) {

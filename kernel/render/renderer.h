@@ -71,10 +71,16 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   bool traceEye(void* result, void* state, const float* origin, const float* direction) override;
   // SampleSource: an eye ray through the lens shaders, for the image sampler.
   bool sample(float x, float y, float rgba[4]) override;
+  void sampleMany(int count, const float* xy, float* rgba, uint8_t* answered) override;
+  // The sample's colour into rgba if it is finite; false (counted) if not.
+  static bool finiteSample(const miColor& color, float rgba[4]);
   void batchDone() override;  // adds this thread's ray counts to the statistics
   // Traces a ray and shades what it hits (or the environment). `parent` is the state of
   // the shader that spawned it (null for eye rays).
   bool trace(const Ray& ray, miState* parent, int kind, miColor* result, float rasterX, float rasterY);
+  // Shades what `rh` (intersected along `ray`) hit, after face culling, or the environment.
+  bool shadeHit(const Ray& ray, RTCRayHit& rh, miState* parent, int kind, miColor* result, float rasterX,
+                float rasterY);
   bool shadeEnvironment(const Ray& ray, miState* parent, miColor* result);
   // A zeroed state of this render (camera, options) for a ray of `kind`.
   void startState(miState& state, int kind, const Ray& ray) const;
