@@ -1,5 +1,7 @@
 #include "element_views.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "shader.h"
@@ -84,6 +86,57 @@ void fillOptions(const mi::Element& e, db::Tag tag, miOptions& o) {
     if (find(e, s)) o.render_space = s[0];
 }
 
+// A light element: origin and direction in light space, the area shape, photon settings.
+void fillLight(const mi::Element& e, miLight& l) {
+  auto vector = [](const mi::Statement* s, size_t first) {
+    return miVector{number(s, first, 0.0f), number(s, first + 1, 0.0f), number(s, first + 2, 0.0f)};
+  };
+  const mi::Statement* origin = find(e, "origin");
+  const mi::Statement* direction = find(e, "direction");
+  l.type = direction ? (origin ? miLIGHT_SPOT : miLIGHT_DIRECTION) : miLIGHT_ORIGIN;
+  l.origin = vector(origin, 0);
+  l.direction = direction ? vector(direction, 0) : miVector{0, 0, -1};
+  float length = std::sqrt(l.direction.x * l.direction.x + l.direction.y * l.direction.y + l.direction.z * l.direction.z);
+  if (length > 0) l.direction = miVector{l.direction.x / length, l.direction.y / length, l.direction.z / length};
+  l.spread = number(find(e, "spread"), 0, 0.0f);
+  const mi::Statement* energy = find(e, "energy");
+  l.energy = miColor{number(energy, 0, 0.0f), number(energy, 1, 0.0f), number(energy, 2, 0.0f), 0.0f};
+  l.exponent = number(find(e, "exponent"), 0, 2.0f);
+  const mi::Statement* caustic = find(e, "caustic photons");
+  l.caustic_store_photons = static_cast<unsigned>(integer(caustic, 0, 0));
+  const mi::Statement* global = find(e, "globillum photons");
+  l.global_store_photons = static_cast<unsigned>(integer(global, 0, 0));
+  // Area shapes and their sample counts (u v after the shape's numbers; 1 x 1 if not given).
+  const mi::Statement* shape = nullptr;
+  size_t firstSample = 0;
+  if ((shape = find(e, "rectangle")) && shape->args.size() >= 6) {
+    l.area = miLIGHT_RECTANGLE;
+    l.primitive.rectangle = miLight_rectangle{vector(shape, 0), vector(shape, 3)};
+    firstSample = 6;
+  } else if ((shape = find(e, "disc")) && shape->args.size() >= 4) {
+    l.area = miLIGHT_DISC;
+    l.primitive.disc = miLight_disc{vector(shape, 0), number(shape, 3, 0.0f)};
+    firstSample = 4;
+  } else if ((shape = find(e, "sphere")) && !shape->args.empty()) {
+    l.area = miLIGHT_SPHERE;
+    l.primitive.sphere.radius = number(shape, 0, 0.0f);
+    firstSample = 1;
+  } else if ((shape = find(e, "cylinder")) && shape->args.size() >= 4) {
+    l.area = miLIGHT_CYLINDER;
+    l.primitive.cylinder = miLight_cylinder{vector(shape, 0), number(shape, 3, 0.0f)};
+    firstSample = 4;
+  } else {
+    shape = nullptr;
+    l.area = miLIGHT_NONE;
+  }
+  l.samples_u = static_cast<short>(std::max(1, integer(shape, firstSample, 1)));
+  l.samples_v = static_cast<short>(std::max(1, integer(shape, firstSample + 1, 1)));
+  const mi::Statement* visible = find(e, "visible");
+  l.visible = visible && (visible->args.empty() || visible->args[0].boolean) ? miTRUE : miFALSE;
+  l.use_shadow_maps = find(e, "shadowmap") ? miTRUE : miFALSE;
+  l.label = static_cast<miUint>(integer(find(e, "tag"), 0, 0));
+}
+
 void fillInstance(const db::Database& db, const mi::Element& e, miInstance& inst) {
   mi_matrix_ident(inst.tf.global_to_local);
   mi_matrix_ident(inst.tf.local_to_global);
@@ -128,6 +181,11 @@ void* ElementViews::access(db::Tag tag, int* sceneType) {
       v.bytes.assign((sizeof(miOptions) + 7) / 8, 0);
       fillOptions(se->element, tag, *reinterpret_cast<miOptions*>(v.bytes.data()));
       break;
+    case mi::ElementKind::Light:
+      v.type = miSCENE_LIGHT;
+      v.bytes.assign((sizeof(miLight) + 7) / 8, 0);
+      fillLight(se->element, *reinterpret_cast<miLight*>(v.bytes.data()));
+      break;
     case mi::ElementKind::Instance:
       v.type = miSCENE_INSTANCE;
       v.bytes.assign((sizeof(miInstance) + 7) / 8, 0);
@@ -150,6 +208,18 @@ void* ElementViews::camera(db::Tag tag) {
   int type = 0;
   void* v = access(tag, &type);
   return type == miSCENE_CAMERA ? v : nullptr;
+}
+
+void* ElementViews::light(db::Tag tag) {
+  const db::StoredElement* se = db_.get(tag);
+  if (se && se->element.kind == mi::ElementKind::Instance) {
+    const db::StoredElement* item = db_.find(se->element.item);
+    if (!item) return nullptr;
+    tag = item->tag;
+  }
+  int type = 0;
+  void* v = access(tag, &type);
+  return type == miSCENE_LIGHT ? v : nullptr;
 }
 
 void* ElementViews::options(db::Tag tag) {

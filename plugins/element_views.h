@@ -1,4 +1,4 @@
-// mental ray's C structs (miCamera, miOptions, miInstance) for database
+// mental ray's C structs (miCamera, miOptions, miInstance, miLight) for database
 // elements, built on first access and kept until the element changes. They are
 // what state->camera and state->options point at, and what mi_db_access returns.
 // Thread-safe.
@@ -21,6 +21,7 @@ class ElementViews {
   void* access(db::Tag tag, int* sceneType);
   void* camera(db::Tag cameraInstanceOrCamera);  // miCamera*
   void* options(db::Tag optionsTag);             // miOptions*
+  void* light(db::Tag lightInstanceOrLight);     // miLight*
 
  private:
   struct View {

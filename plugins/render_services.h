@@ -3,6 +3,8 @@
 // a render; without it (parsing, `call`) those calls fail and say so once.
 #pragma once
 
+#include <vector>
+
 namespace sandray::plugins {
 
 class RenderServices {
@@ -25,6 +27,14 @@ class RenderServices {
   // (x, y in [0, 1) from the lower left; repeated outside). False for a missing file
   // (after one error naming it; the values are then a visible magenta) or a bad tag.
   virtual bool lookupTexture(unsigned texture, void* state, const float* coord, int channels, float* out) = 0;
+  // The light instances of the render, in scene order (mi_global_lights_info).
+  virtual const std::vector<unsigned>& globalLights() = 0;
+  // The light instances that illuminate `instance` by its (or an enclosing group
+  // instance's) `light` list, exclusive lists resolved; null when it has no list.
+  virtual const std::vector<unsigned>* instanceLights(unsigned instance) = 0;
+  // The parameters of the first shader of a light (element or instance), for
+  // mi_light_info; null when it has none.
+  virtual void* lightParameters(unsigned lightOrInstance) = 0;
 };
 
 }  // namespace sandray::plugins

@@ -156,6 +156,46 @@ TEST(Renderer, AdaptiveSamplingRefinesOnlyWhereTheContrastIs) {
   EXPECT_LT(r.renderer.statistics().eyeRays, uniformRays / 2);
 }
 
+// Light lists: a shader's own (inclusive, exclusive) and the instances' light linking, which
+// an instance of a group passes on to what the group holds; light origins by mi_query and
+// mi_light_info.
+TEST(Renderer, LightListsAndLightQueries) {
+  RenderSession session;
+  SceneRun& run = session.run;
+  std::string lights;
+  for (int i : {1, 2, 4})
+    lights += "light \"l" + std::to_string(i) + "\" \"t_point_light\" (\"color\" 1 1 1) origin " + std::to_string(i) +
+              " 0 0 end light\ninstance \"l" + std::to_string(i) + "_i\" \"l" + std::to_string(i) + "\" end instance\n";
+  auto quad = [](const std::string& name, const std::string& material, int x, const std::string& extra) {
+    return "instance \"" + name + "\" \"quad\" material \"" + material + "\" " + extra + " transform 1 0 0 0 0 1 0 0 0 0 1 0 " +
+           std::to_string(-x) + " 0 0 1 end instance\n";
+  };
+  run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n" + lights +
+           "options \"opt\" samples 0 0 end options\n"
+           "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16 end camera\n"
+           "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+           "material \"linked\" \"t_lights\" (\"mode\" 4) end material\n"
+           "material \"allbut\" \"t_lights\" (\"mode\" 2, \"lights\" [\"l2_i\"]) end material\n"
+           "object \"quad\" group -1 -1 0 1 -1 0 1 1 0 -1 1 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n" +
+           quad("a", "linked", -3, "light [\"l1_i\", \"l4_i\"]") + quad("b", "linked", 0, "") +
+           "instgroup \"bgroup\" \"b\" end instgroup\n"
+           "instance \"bg\" \"bgroup\" light \"exclusive\" [\"l1_i\"] transform 1 0 0 0 0 1 0 0 0 0 1 0 1 0 0 1 end instance\n" +
+           quad("c", "linked", 1, "") + quad("d", "allbut", 3, "") +
+           "instgroup \"root\" \"cam_i\" \"l1_i\" \"l2_i\" \"l4_i\" \"a\" \"bg\" \"c\" \"d\" end instgroup\n"
+           "render \"root\" \"cam_i\" \"opt\"\n");
+  ASSERT_TRUE(run.errors().empty()) << run.errors().front();
+  auto at = [&](int x) { return &session.renderer.image().pixels[(size_t(8) * 16 + x) * 4]; };
+  struct Expect { int px; float count, originSum; };
+  // a: its own list (l1, l4); b: the group instance's exclusive list (l2, l4);
+  // c: no list, all three; d: the shader's exclusive list of l2 (l1, l4).
+  for (Expect e : {Expect{2, 2, 5}, Expect{6, 2, 6}, Expect{10, 3, 7}, Expect{14, 2, 5}}) {
+    EXPECT_FLOAT_EQ(at(e.px)[0], e.count) << e.px;
+    EXPECT_FLOAT_EQ(at(e.px)[1], e.originSum) << e.px;
+    EXPECT_FLOAT_EQ(at(e.px)[2], e.originSum) << e.px;
+    EXPECT_FLOAT_EQ(at(e.px)[3], 3.0f) << e.px;  // miQ_NUM_GLOBAL_LIGHTS
+  }
+}
+
 TEST(Renderer, CameraOutputsAreWritten) {
   std::string path = "/tmp/sandray_render_" + std::to_string(::getpid()) + ".exr";
   RenderSession session;

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "render/triangulate.h"
+#include "shader.h"
 
 namespace sandray::render {
 namespace {
@@ -34,7 +35,8 @@ Matrix4 multiply(const Matrix4& a, const Matrix4& b) {
   return r;
 }
 
-RenderScene::RenderScene(Messages& messages) : messages_(messages), device_(rtcNewDevice(nullptr)) {}
+RenderScene::RenderScene(Messages& messages, plugins::ElementViews& views)
+    : messages_(messages), views_(views), device_(rtcNewDevice(nullptr)) {}
 
 RenderScene::~RenderScene() {
   if (top_) rtcReleaseScene(top_);
@@ -173,55 +175,74 @@ const SceneLight* RenderScene::light(db::Tag instance) const {
 
 void RenderScene::addLight(const db::StoredElement& instance, const db::StoredElement& light, const Matrix4& worldToLocal) {
   Matrix4 localToWorld;
-  if (!invert(worldToLocal, localToWorld)) return;
+  const auto* view = static_cast<const miLight*>(views_.light(light.tag));
+  if (!view || !invert(worldToLocal, localToWorld)) return;
+  const miLight& ml = *view;
+  auto vec = [](const miVector& v) { return Vec3{v.x, v.y, v.z}; };
   SceneLight l;
   l.instance = instance.tag;
   l.light = light.tag;
-  const mi::Statement* origin = find(light.element, "origin");
-  const mi::Statement* direction = find(light.element, "direction");
-  auto vec = [](const mi::Statement* s) {
-    return Vec3{static_cast<float>(s->args[0].number), static_cast<float>(s->args[1].number),
-                static_cast<float>(s->args[2].number)};
-  };
-  l.origin = transformPoint(localToWorld, origin && origin->args.size() == 3 ? vec(origin) : Vec3{});
-  if (direction && direction->args.size() == 3) {
-    Vec3 d = transformVector(localToWorld, vec(direction));
+  l.kind = ml.type == miLIGHT_SPOT ? LightKind::Spot : ml.type == miLIGHT_DIRECTION ? LightKind::Directional : LightKind::Point;
+  l.origin = transformPoint(localToWorld, vec(ml.origin));
+  if (l.kind != LightKind::Point) {
+    Vec3 d = transformVector(localToWorld, vec(ml.direction));
     float len = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
     l.direction = len > 0 ? Vec3{d.x / len, d.y / len, d.z / len} : Vec3{0, 0, -1};
-    l.kind = origin ? LightKind::Spot : LightKind::Directional;
   }
-  if (const mi::Statement* spread = find(light.element, "spread"))
-    if (!spread->args.empty()) l.spread = static_cast<float>(spread->args[0].number);
-  // Area shapes: `rectangle U V`, `disc N r`, `sphere r`, `cylinder A r`, then u v sample counts.
-  auto number = [](const mi::Statement* s, size_t i) { return static_cast<float>(s->args[i].number); };
-  auto samplesFrom = [&](const mi::Statement* s, size_t first) {
-    if (s->args.size() > first) l.samplesU = std::max(1, static_cast<int>(s->args[first].number));
-    if (s->args.size() > first + 1) l.samplesV = std::max(1, static_cast<int>(s->args[first + 1].number));
-  };
-  if (const mi::Statement* r = find(light.element, "rectangle"); r && r->args.size() >= 6) {
-    l.area = AreaShape::Rectangle;
-    l.edgeU = transformVector(localToWorld, Vec3{number(r, 0), number(r, 1), number(r, 2)});
-    l.edgeV = transformVector(localToWorld, Vec3{number(r, 3), number(r, 4), number(r, 5)});
-    samplesFrom(r, 6);
-  } else if (const mi::Statement* d = find(light.element, "disc"); d && d->args.size() >= 4) {
-    l.area = AreaShape::Disc;
-    l.edgeU = transformVector(localToWorld, Vec3{number(d, 0), number(d, 1), number(d, 2)});
-    l.radius = number(d, 3);
-    samplesFrom(d, 4);
-  } else if (const mi::Statement* sp = find(light.element, "sphere"); sp && !sp->args.empty()) {
-    l.area = AreaShape::Sphere;
-    l.radius = number(sp, 0);
-    samplesFrom(sp, 1);
-  } else if (const mi::Statement* c = find(light.element, "cylinder"); c && c->args.size() >= 4) {
-    l.area = AreaShape::Cylinder;
-    l.edgeU = transformVector(localToWorld, Vec3{number(c, 0), number(c, 1), number(c, 2)});
-    l.radius = number(c, 3);
-    samplesFrom(c, 4);
+  l.spread = ml.spread;
+  l.samplesU = ml.samples_u;
+  l.samplesV = ml.samples_v;
+  switch (ml.area) {
+    case miLIGHT_RECTANGLE:
+      l.area = AreaShape::Rectangle;
+      l.edgeU = transformVector(localToWorld, vec(ml.primitive.rectangle.edge_u));
+      l.edgeV = transformVector(localToWorld, vec(ml.primitive.rectangle.edge_v));
+      break;
+    case miLIGHT_DISC:
+      l.area = AreaShape::Disc;
+      l.edgeU = transformVector(localToWorld, vec(ml.primitive.disc.normal));
+      l.radius = ml.primitive.disc.radius;
+      break;
+    case miLIGHT_SPHERE:
+      l.area = AreaShape::Sphere;
+      l.radius = ml.primitive.sphere.radius;
+      break;
+    case miLIGHT_CYLINDER:
+      l.area = AreaShape::Cylinder;
+      l.edgeU = transformVector(localToWorld, vec(ml.primitive.cylinder.axis));
+      l.radius = ml.primitive.cylinder.radius;
+      break;
+    default:
+      l.area = AreaShape::None;
+      l.samplesU = l.samplesV = 1;
+      break;
   }
   lights_.push_back(l);
 }
 
-bool RenderScene::walk(const db::Database& db, const db::StoredElement& group, const Matrix4& worldToGroup, int depth) {
+int RenderScene::lightListOf(const db::Database& db, const mi::Element& instance, int inherited) {
+  const mi::Statement* light = find(instance, "light");
+  if (!light) return inherited;
+  LightList list;
+  for (const mi::Value& v : light->args) {
+    if (v.kind == mi::Value::Kind::String && v.text == "exclusive") list.exclusive = true;
+    if (v.kind != mi::Value::Kind::Array) continue;
+    for (const mi::ValueList& element : v.elements)
+      for (const mi::Value& name : element)
+        if (const db::StoredElement* e = name.kind == mi::Value::Kind::String ? db.find(name.text) : nullptr)
+          list.named.push_back(e->tag);
+  }
+  lightLists_.push_back(std::move(list));
+  return int(lightLists_.size()) - 1;
+}
+
+const std::vector<unsigned>* RenderScene::instanceLights(db::Tag instance) const {
+  auto it = instanceLightLists_.find(instance);
+  return it == instanceLightLists_.end() ? nullptr : &lightLists_[size_t(it->second)].resolved;
+}
+
+bool RenderScene::walk(const db::Database& db, const db::StoredElement& group, const Matrix4& worldToGroup,
+                       int lightList, int depth) {
   if (depth > 64) {
     messages_.error(Module::Render, group.element.location, "instance groups nested deeper than 64 levels");
     return false;
@@ -234,8 +255,10 @@ bool RenderScene::walk(const db::Database& db, const db::StoredElement& group, c
     Matrix4 worldToLocal = multiply(worldToGroup, transformOf(inst->element));
     const db::StoredElement* item = db.find(inst->element.item);
     if (!item) continue;
+    // Light linking: the nearest `light` list on the way down applies.
+    int list = lightListOf(db, inst->element, lightList);
     if (item->element.kind == mi::ElementKind::Instgroup) {
-      if (!walk(db, *item, worldToLocal, depth + 1)) return false;
+      if (!walk(db, *item, worldToLocal, list, depth + 1)) return false;
       continue;
     }
     if (item->element.kind == mi::ElementKind::Light) {
@@ -256,6 +279,8 @@ bool RenderScene::walk(const db::Database& db, const db::StoredElement& group, c
       return false;
     }
     si.mesh = meshFor(db, *item);
+    si.lightList = list;
+    if (list >= 0) instanceLightLists_.emplace(si.instance, list);
     instances_.push_back(si);
   }
   return true;
@@ -265,9 +290,19 @@ bool RenderScene::compile(const db::Database& db, const db::StoredElement& root)
   meshesBuilt_ = 0;
   instances_.clear();
   lights_.clear();
+  lightInstances_.clear();
+  lightLists_.clear();
+  instanceLightLists_.clear();
   if (top_) rtcReleaseScene(top_);
   top_ = rtcNewScene(device_);
-  if (!walk(db, root, kIdentity, 0)) return false;
+  if (!walk(db, root, kIdentity, -1, 0)) return false;
+  for (const SceneLight& l : lights_)
+    if (std::find(lightInstances_.begin(), lightInstances_.end(), l.instance) == lightInstances_.end())
+      lightInstances_.push_back(l.instance);
+  for (LightList& list : lightLists_)
+    for (unsigned l : lightInstances_)
+      if ((std::find(list.named.begin(), list.named.end(), l) != list.named.end()) != list.exclusive)
+        list.resolved.push_back(l);
   for (unsigned id = 0; id < instances_.size(); ++id) {
     const SceneInstance& si = instances_[id];
     if (!si.mesh->bvh) continue;

@@ -16,6 +16,7 @@
 
 #include "base/messages.h"
 #include "db/database.h"
+#include "plugins/element_views.h"
 #include "render/camera_model.h"
 
 namespace sandray::render {
@@ -52,13 +53,15 @@ struct SceneInstance {
   db::Tag instance = db::kNullTag;
   db::Tag material = db::kNullTag;  // the instance's material (inherited by geometry without one)
   char face = 0;                     // the instance's `face`: 'f', 'b', 'a'; 0 follows the options
+  int lightList = -1;                // its `light` list (or an enclosing group instance's), or -1
   Matrix4 worldToLocal{}, localToWorld{};
   const Mesh* mesh = nullptr;
 };
 
 class RenderScene {
  public:
-  explicit RenderScene(Messages& messages);
+  // Lights are read through `views` (their miLight structs, as shaders see them).
+  RenderScene(Messages& messages, plugins::ElementViews& views);
   ~RenderScene();
   RenderScene(const RenderScene&) = delete;
   RenderScene& operator=(const RenderScene&) = delete;
@@ -70,21 +73,37 @@ class RenderScene {
   const std::vector<SceneInstance>& instances() const { return instances_; }
   const SceneLight* light(db::Tag instance) const;
   const std::vector<SceneLight>& lights() const { return lights_; }
+  // The light instances of the scene, in the order they were met.
+  const std::vector<unsigned>& lightInstances() const { return lightInstances_; }
+  // The light instances an instance's `light` list lets through; null without a list.
+  const std::vector<unsigned>* instanceLights(db::Tag instance) const;
   size_t meshesBuilt() const { return meshesBuilt_; }  // during the last compile
   size_t triangles() const;
 
  private:
-  bool walk(const db::Database& db, const db::StoredElement& group, const Matrix4& worldToGroup, int depth);
+  // An instance's `light ["exclusive"] [names]`, as written.
+  struct LightList {
+    std::vector<db::Tag> named;
+    bool exclusive = false;
+    std::vector<unsigned> resolved;  // the light instances it lets through
+  };
+  bool walk(const db::Database& db, const db::StoredElement& group, const Matrix4& worldToGroup, int lightList,
+            int depth);
+  int lightListOf(const db::Database& db, const mi::Element& instance, int inherited);
   const Mesh* meshFor(const db::Database& db, const db::StoredElement& object);
   void addLight(const db::StoredElement& instance, const db::StoredElement& light, const Matrix4& worldToLocal);
   bool buildMesh(const db::Database& db, const mi::Element& object, Mesh& mesh);
 
   Messages& messages_;
+  plugins::ElementViews& views_;
   RTCDevice device_;
   RTCScene top_ = nullptr;
   std::map<db::Tag, std::unique_ptr<Mesh>> meshes_;
   std::vector<SceneInstance> instances_;
   std::vector<SceneLight> lights_;
+  std::vector<unsigned> lightInstances_;
+  std::vector<LightList> lightLists_;
+  std::map<db::Tag, int> instanceLightLists_;  // instance tag -> index into lightLists_
   size_t meshesBuilt_ = 0;
 };
 

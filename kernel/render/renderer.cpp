@@ -197,6 +197,26 @@ bool Renderer::sampleLight(void* resultOut, void* directionOut, float* dotNl, vo
   return true;
 }
 
+const std::vector<unsigned>& Renderer::globalLights() {
+  static const std::vector<unsigned> none;
+  return scene_ ? scene_->lightInstances() : none;
+}
+
+const std::vector<unsigned>* Renderer::instanceLights(unsigned instance) {
+  return scene_ ? scene_->instanceLights(instance) : nullptr;
+}
+
+void* Renderer::lightParameters(unsigned tag) {
+  if (!scene_) return nullptr;
+  for (const SceneLight& l : scene_->lights())
+    if (l.instance == tag || l.light == tag) {
+      auto bound = lightShaders_.find(l.light);
+      if (bound == lightShaders_.end() || bound->second.empty()) return nullptr;
+      return bound->second.front()->params;
+    }
+  return nullptr;
+}
+
 bool Renderer::lookupTexture(unsigned tag, void* stateIn, const float* coord, int channels, float* out) {
   auto* state = static_cast<miState*>(stateIn);
   const db::StoredElement* e = db_ ? db_->get(tag) : nullptr;
@@ -668,7 +688,7 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
     messages.error(Module::Render, at, std::string("render: ") + problem);
     return false;
   }
-  if (!scene_) scene_ = std::make_unique<RenderScene>(messages);
+  if (!scene_) scene_ = std::make_unique<RenderScene>(messages, shaders_.views());
   auto compileStart = std::chrono::steady_clock::now();
   stats_.readSeconds = std::chrono::duration<double>(compileStart - lastRenderEnd_).count();
   if (!scene_->compile(db, root)) return false;

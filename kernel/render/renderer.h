@@ -69,6 +69,9 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   bool traceSecondary(void* result, void* state, int kind, const float* direction) override;
   bool lookupTexture(unsigned texture, void* state, const float* coord, int channels, float* out) override;
   bool traceEye(void* result, void* state, const float* origin, const float* direction) override;
+  const std::vector<unsigned>& globalLights() override;
+  const std::vector<unsigned>* instanceLights(unsigned instance) override;
+  void* lightParameters(unsigned lightOrInstance) override;
   // SampleSource: an eye ray through the lens shaders, for the image sampler.
   bool sample(float x, float y, float rgba[4]) override;
   void sampleMany(int count, const float* xy, float* rgba, uint8_t* answered) override;

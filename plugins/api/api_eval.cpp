@@ -138,8 +138,34 @@ miBoolean mi_query(miQ_type q, miState* state, miUint tag, void* result, ...) {
       return miTRUE;
     }
     case miQ_NUM_GLOBAL_LIGHTS:
-      *static_cast<int*>(result) = 0;  // lights are gathered by the renderer (not built yet)
+      *static_cast<int*>(result) = mi_global_lights_info(nullptr);  // 0 outside a render
       return miTRUE;
+    case miQ_GLOBAL_LIGHTS:
+      mi_global_lights_info(static_cast<miTag**>(result));
+      return miTRUE;
+    case miQ_LIGHT_TYPE:
+    case miQ_LIGHT_AREA:
+    case miQ_LIGHT_EXPONENT:
+    case miQ_LIGHT_ENERGY:
+    case miQ_LIGHT_ORIGIN:
+    case miQ_LIGHT_DIRECTION:
+    case miQ_LIGHT_SPREAD:
+    case miQ_LIGHT_USE_SHADOWMAP: {
+      // `tag` is the light element (a light instance is accepted too); light space.
+      const auto* l = host ? static_cast<const miLight*>(host->views().light(tag)) : nullptr;
+      if (!l) return miFALSE;
+      switch (q) {
+        case miQ_LIGHT_TYPE: *static_cast<int*>(result) = l->type; break;
+        case miQ_LIGHT_AREA: *static_cast<int*>(result) = l->area; break;
+        case miQ_LIGHT_EXPONENT: *static_cast<miScalar*>(result) = l->exponent; break;
+        case miQ_LIGHT_ENERGY: *static_cast<miColor*>(result) = l->energy; break;
+        case miQ_LIGHT_ORIGIN: *static_cast<miVector*>(result) = l->origin; break;
+        case miQ_LIGHT_DIRECTION: *static_cast<miVector*>(result) = l->direction; break;
+        case miQ_LIGHT_SPREAD: *static_cast<miScalar*>(result) = l->spread; break;
+        default: *static_cast<miBoolean*>(result) = l->use_shadow_maps; break;
+      }
+      return miTRUE;
+    }
     case miQ_TRANS_INTERNAL_TO_WORLD:
     case miQ_TRANS_WORLD_TO_INTERNAL:
       *static_cast<const miScalar**>(result) = sandray::api::identityMatrix();

@@ -1,6 +1,9 @@
 // The render-time calls the renderer provides (mi_sample_light, mi_trace_light,
-// mi_trace_shadow, secondary rays): forwarded while it renders; outside a render
-// they fail and say so once.
+// mi_trace_shadow, secondary rays, light lists): forwarded while it renders; outside a
+// render they fail and say so once. mi_light_info reads the light element at any time.
+
+#include <algorithm>
+#include <vector>
 
 #include "first_time.h"
 #include "plugins/shader_host.h"
@@ -104,6 +107,80 @@ miBoolean mi_trace_shadow(miColor* result, miState* state) {
   sandray::plugins::RenderServices* s = services("mi_trace_shadow");
   if (!s || !result || !state) return miFALSE;
   return s->traceShadow(result, state) ? miTRUE : miFALSE;
+}
+
+}  // extern "C"
+
+// Light lists name light instances. sandray has no light groups, so expanding a list
+// changes nothing.
+namespace {
+
+sandray::plugins::RenderServices* quietServices() {
+  sandray::plugins::ShaderHost* host = sandray::plugins::ShaderHost::active();
+  return host ? host->renderServices() : nullptr;
+}
+
+// Tags handed to shaders stay valid until the next call on the same thread.
+std::vector<miTag>& threadList() {
+  thread_local std::vector<miTag> list;
+  return list;
+}
+
+void handOut(const std::vector<unsigned>& tags, int* n, miTag** lights) {
+  std::vector<miTag>& list = threadList();
+  list.assign(tags.begin(), tags.end());
+  *n = static_cast<int>(list.size());
+  *lights = list.empty() ? nullptr : list.data();
+}
+
+}  // namespace
+
+extern "C" {
+
+miBoolean mi_inclusive_lightlist(int* n_lights, miTag** lights, miState*) { return n_lights && lights ? miTRUE : miFALSE; }
+
+miBoolean mi_expand_lightlist(int* n_lights, miTag** lights, miState*) { return n_lights && lights ? miTRUE : miFALSE; }
+
+miBoolean mi_exclusive_lightlist(int* n_lights, miTag** lights, miState*) {
+  sandray::plugins::RenderServices* s = services("mi_exclusive_lightlist");
+  if (!s || !n_lights || !lights) return miFALSE;
+  std::vector<unsigned> rest;
+  for (unsigned l : s->globalLights())
+    if (!*lights || std::find(*lights, *lights + std::max(0, *n_lights), l) == *lights + std::max(0, *n_lights))
+      rest.push_back(l);
+  handOut(rest, n_lights, lights);
+  return miTRUE;
+}
+
+miBoolean mi_instance_lightlist(int* n_lights, miTag** lights, miState* state) {
+  sandray::plugins::RenderServices* s = services("mi_instance_lightlist");
+  if (!s || !n_lights || !lights) return miFALSE;
+  const std::vector<unsigned>* own = state ? s->instanceLights(state->instance) : nullptr;
+  handOut(own ? *own : s->globalLights(), n_lights, lights);
+  return miTRUE;
+}
+
+int mi_global_lights_info(miTag** lights) {
+  sandray::plugins::RenderServices* s = quietServices();
+  if (!s) {
+    if (lights) *lights = nullptr;
+    return 0;
+  }
+  int n = 0;
+  miTag* dummy = nullptr;
+  handOut(s->globalLights(), &n, lights ? lights : &dummy);
+  return n;
+}
+
+void mi_light_info(miTag light, miVector* org, miVector* dir, void** paras) {
+  sandray::plugins::ShaderHost* host = sandray::plugins::ShaderHost::active();
+  const auto* l = host ? static_cast<const miLight*>(host->views().light(light)) : nullptr;
+  if (org) *org = l ? l->origin : miVector{0, 0, 0};
+  if (dir) *dir = l ? l->direction : miVector{0, 0, 0};
+  if (paras) {
+    sandray::plugins::RenderServices* s = quietServices();
+    *paras = s ? s->lightParameters(light) : nullptr;
+  }
 }
 
 }  // extern "C"

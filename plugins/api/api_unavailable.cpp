@@ -106,11 +106,6 @@ void mi_flush_cache(miState *state) {
   unavailable("mi_flush_cache", kRenderer);
 }
 
-
-
-
-
-
 miBoolean mi_trace_probe(miState *state, const miVector *dir, const miVector *org) {
   unavailable("mi_trace_probe", kRenderer);
   return miFALSE;
@@ -215,37 +210,6 @@ miScalar mi_schlick_scatter(const miVector *di, const miVector *dr, miScalar dir
   return 0;
 }
 
-
-
-miBoolean mi_inclusive_lightlist(int *n_lights, miTag **lights, miState *state) {
-  unavailable("mi_inclusive_lightlist", kRenderer);
-  return miFALSE;
-}
-
-miBoolean mi_exclusive_lightlist(int *n_lights, miTag **lights, miState *state) {
-  unavailable("mi_exclusive_lightlist", kRenderer);
-  return miFALSE;
-}
-
-miBoolean mi_expand_lightlist(int *n_lights, miTag **lights, miState *state) {
-  unavailable("mi_expand_lightlist", kRenderer);
-  return miFALSE;
-}
-
-miBoolean mi_instance_lightlist(int *n_lights, miTag **lights, miState *state) {
-  unavailable("mi_instance_lightlist", kRenderer);
-  return miFALSE;
-}
-
-void mi_light_info(miTag light, miVector *org, miVector *dir, void **paras) {
-  unavailable("mi_light_info", kRenderer);
-}
-
-int mi_global_lights_info(miTag **lights) {
-  unavailable("mi_global_lights_info", kRenderer);
-  return 0;
-}
-
 void mi_texture_info(miTag tex, int *xres, int *yres, void **paras) {
   unavailable("mi_texture_info", kRenderer);
 }
@@ -259,12 +223,6 @@ int mi_instance_info(miTag inst, void **paras, void **spare1, void **spare2, voi
   unavailable("mi_instance_info", kRenderer);
   return 0;
 }
-
-
-
-
-
-
 
 miBoolean mi_lookup_filter_color_texture(miColor *color, miState *state, miTag tex, const miTexfilter *paras, miMatrix ST) {
   unavailable("mi_lookup_filter_color_texture", kRenderer);

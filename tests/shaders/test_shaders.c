@@ -318,3 +318,30 @@ DLLEXPORT miBoolean t_tint_shadow(miColor* result, miState* state, struct t_tint
   result->b *= t->b;
   return miTRUE;
 }
+
+/* t_lights: which lights a light list names. mode 0/1: the given list, 2: all but it,
+   4: the shaded instance's light list. r = how many, g = the sum of their origins' x by
+   mi_query, b = the same by mi_light_info, a = the number of lights in the scene */
+struct t_lights_params { int mode; int i_lights; int n_lights; miTag lights[1]; };
+DLLEXPORT int t_lights_version(void) { return 1; }
+DLLEXPORT miBoolean t_lights(miColor* result, miState* state, struct t_lights_params* p) {
+  int mode = *mi_eval_integer(&p->mode), n = *mi_eval_integer(&p->n_lights), k, global = 0;
+  miTag* lights = mi_eval_tag(p->lights) + *mi_eval_integer(&p->i_lights);
+  if (mode == 1) mi_inclusive_lightlist(&n, &lights, state);
+  if (mode == 2) mi_exclusive_lightlist(&n, &lights, state);
+  if (mode == 4) mi_instance_lightlist(&n, &lights, state);
+  result->r = (miScalar)n;
+  result->g = result->b = 0;
+  for (k = 0; k < n; ++k) {
+    miVector org, info;
+    const miInstance* inst = (const miInstance*)mi_db_access(lights[k]);
+    miTag light = inst->item;
+    mi_db_unpin(lights[k]);
+    if (mi_query(miQ_LIGHT_ORIGIN, state, light, &org)) result->g += org.x;
+    mi_light_info(light, &info, NULL, NULL);
+    result->b += info.x;
+  }
+  mi_query(miQ_NUM_GLOBAL_LIGHTS, state, miNULLTAG, &global);
+  result->a = (miScalar)global;
+  return miTRUE;
+}
