@@ -7,6 +7,8 @@
 
 namespace sandray::plugins {
 
+constexpr int kContinueRay = -1;  // a traceSecondary kind: mi_trace_continue
+
 class RenderServices {
  public:
   virtual ~RenderServices() = default;
@@ -20,7 +22,12 @@ class RenderServices {
   // mi_trace_reflection / _refraction / _transparent / _environment: a secondary ray from
   // the hit of `state` (direction null: straight on, for transparency); false when the
   // trace depth is exhausted or nothing answers the ray. `kind` is a miRay_type.
+  // kContinueRay as `kind` is mi_trace_continue: the same ray on past the hit, its type
+  // kept and no trace depth counted.
   virtual bool traceSecondary(void* result, void* state, int kind, const float* direction) = 0;
+  // mi_trace_probe: the first hit from `origin` along `direction`, no shaders run; the hit
+  // goes into a state that state->child points at. False when nothing is hit.
+  virtual bool traceProbe(void* state, const float* direction, const float* origin) = 0;
   // mi_trace_eye, from a lens shader: an eye ray from `origin` along `direction`.
   virtual bool traceEye(void* result, void* state, const float* origin, const float* direction) = 0;
   // mi_lookup_*_texture: `channels` values of texture element `texture` at `coord`

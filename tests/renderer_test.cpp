@@ -317,6 +317,53 @@ TEST(Renderer, OccludersCastShadows) {
     }
 }
 
+// The blocker's front faces +Z, away from the plane: shadow rays meet its back. `face front`
+// on the blocker lets the light through, `face back` hides it from the eye but keeps the
+// shadow, and `shadow off` turns every shadow off.
+TEST(Renderer, ShadowRaysHonourFaceCullingAndShadowOff) {
+  auto blocker = [](const std::string& face) {
+    return "object \"blocker\" group -0.5 -0.5 0 0.5 -0.5 0 0.5 0.5 0 -0.5 0.5 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+           "instance \"b\" \"blocker\" " + face + " transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 1 end instance\n"
+           "instgroup \"root\" \"cam_i\" \"l_i\" \"p\" \"b\" end instgroup\n";
+  };
+  const int shadowed = 13, under = 16;  // a pixel in the shadow beside the blocker, one under it
+  LitRun front(blocker("face front"));
+  ASSERT_TRUE(front.run.errors().empty()) << front.run.errors().front();
+  EXPECT_GT(front.pixel(shadowed, 16)[0], 0.0f);
+  EXPECT_FLOAT_EQ(front.pixel(under, 16)[3], 0.0f);  // the eye still sees the blocker's front
+  LitRun back(blocker("face back"));
+  EXPECT_FLOAT_EQ(back.pixel(shadowed, 16)[0], 0.0f);
+  EXPECT_FLOAT_EQ(back.pixel(under, 16)[3], 1.0f);  // the plane, seen through the culled blocker
+  EXPECT_FLOAT_EQ(back.pixel(under, 16)[0], 0.0f);  // and in its shadow
+  back.run.text("options \"noshadow\" samples 0 0 shadow off end options\nrender \"root\" \"cam_i\" \"noshadow\"\n", "off.mi");
+  ASSERT_TRUE(back.run.errors().empty()) << back.run.errors().front();
+  EXPECT_GT(back.pixel(shadowed, 16)[0], 0.0f);
+  EXPECT_GT(back.pixel(under, 16)[0], 0.0f);
+}
+
+// mi_trace_probe finds the plane behind a quad without shading it; mi_trace_continue shades
+// it as the same eye ray (t_uv's alpha is 1 for eye rays), mi_trace_transparent as a
+// transparency ray.
+TEST(Renderer, ProbeAndContinueRays) {
+  auto scene = [](const std::string& front) {
+    return "object \"near\" group -1 -1 0 1 -1 0 1 1 0 -1 1 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+           "material \"front\" " + front + " end material\n"
+           "material \"behind\" \"t_uv\" () end material\n"
+           "instance \"n\" \"near\" material \"front\" end instance\n"
+           "instance \"far\" \"plane\" material \"behind\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 3 1 end instance\n"
+           "instgroup \"root\" \"cam_i\" \"n\" \"far\" end instgroup\n";
+  };
+  LitRun probe(scene("\"t_probe\" ()"));
+  ASSERT_TRUE(probe.run.errors().empty()) << probe.run.errors().front();
+  EXPECT_FLOAT_EQ(probe.pixel(16, 16)[1], 1.0f);            // something was hit
+  EXPECT_NEAR(probe.pixel(16, 16)[0], 3.0f - 0.001f, 1e-4);  // 3 units on, from 0.001 past the quad
+  LitRun continued(scene("\"t_continue\" (\"transparent\" off)"));
+  EXPECT_FLOAT_EQ(continued.pixel(16, 16)[3], 1.0f);
+  LitRun transparent(scene("\"t_continue\" (\"transparent\" on)"));
+  EXPECT_FLOAT_EQ(transparent.pixel(16, 16)[3], 0.0f);
+  EXPECT_FLOAT_EQ(transparent.pixel(16, 16)[2], 1.0f);  // it did reach the plane (normal.z)
+}
+
 // A directional light travelling along (0, -1, -1): every lit point gets cos = 1/sqrt(2), and
 // the blocker at z = 1 casts its shadow one unit towards -y.
 TEST(Renderer, DirectionalLightIsUniformAndShadowsAlongItsDirection) {

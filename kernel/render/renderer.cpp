@@ -48,6 +48,25 @@ float surfaceOffset(const Vec3& p, double incomingLength) {
   return scale * 64 * FLT_EPSILON;
 }
 
+RTCRayHit rayHitFor(const Ray& ray) {
+  RTCRayHit rh;
+  rh.ray.org_x = ray.origin.x;
+  rh.ray.org_y = ray.origin.y;
+  rh.ray.org_z = ray.origin.z;
+  rh.ray.dir_x = ray.direction.x;
+  rh.ray.dir_y = ray.direction.y;
+  rh.ray.dir_z = ray.direction.z;
+  rh.ray.tnear = ray.tnear;
+  rh.ray.tfar = ray.tfar;
+  rh.ray.time = 0;
+  rh.ray.mask = 0xffffffffu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
 // The camera's `output` statements: [data type] [file type] file name.
 struct Output {
   OutputSettings settings;
@@ -283,11 +302,18 @@ bool Renderer::traceEye(void* resultOut, void* stateIn, const float* origin, con
   return trace(ray, state, miRAY_EYE, static_cast<miColor*>(resultOut), state->raster_x, state->raster_y);
 }
 
+bool Renderer::culls(const SceneInstance& instance, const Vec3& objectNormal, const Vec3& direction) const {
+  char face = instance.face ? instance.face : (options_ ? options_->face : 'a');
+  if (face == 'a' || face == 0) return false;
+  bool back = dot(normalToWorld(instance.worldToLocal, objectNormal), direction) > 0;
+  return (face == 'f' && back) || (face == 'b' && !back);
+}
+
 bool Renderer::traceShadow(void* resultOut, void* stateIn) {
   auto* result = static_cast<miColor*>(resultOut);
   auto* ls = static_cast<miState*>(stateIn);
   const miState* surface = ls->parent;
-  if (!surface || !scene_) return true;
+  if (!surface || !scene_ || (options_ && options_->shadow == 0)) return true;  // `shadow off`
   ++tLocal.shadowRays;
   Vec3 point{surface->point.x, surface->point.y, surface->point.z};
   Vec3 toLight{-ls->dir.x, -ls->dir.y, -ls->dir.z};
@@ -309,7 +335,7 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
   ray.tfar = ls->dist > 0 ? static_cast<float>(ls->dist) * (1 - 1e-5f) - eps : 1e30f;
   if (ray.tfar <= 0) return true;  // the light is closer than the offset: nothing fits between
   ray.mask = 0xffffffffu;
-  if (!hasShadowShaders_) {
+  if (!hasShadowShaders_ && !culling_) {
     rtcOccluded1(scene_->top(), &context, &ray);
     if (ray.tfar < 0) {  // Embree sets tfar to -inf when something is in the way
       *result = miColor{0, 0, 0, 0};
@@ -317,8 +343,9 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
     }
     return true;
   }
-  // Occluders whose material has a shadow shader filter the light instead of blocking it;
-  // they are met in order along the ray (mental ray's `shadow sort`).
+  // Occluders are met in order from the surface to the light (`shadow sort`; any order is
+  // right for `shadow on`): culled faces are passed, those whose material has a shadow
+  // shader filter the light, any other blocks it.
   float remaining = ray.tfar;
   Vec3 origin{ray.org_x, ray.org_y, ray.org_z};
   for (int steps = 0; steps < 256; ++steps) {
@@ -332,6 +359,16 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
     rtcIntersect1(scene_->top(), &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return true;
     const SceneInstance& si = scene_->instances()[rh.hit.instID[0]];
+    float advance = rh.ray.tfar + eps;
+    auto moveOn = [&] {
+      origin = Vec3{origin.x + toLight.x * advance, origin.y + toLight.y * advance, origin.z + toLight.z * advance};
+      remaining -= advance;
+    };
+    if (culls(si, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}, toLight)) {
+      moveOn();
+      if (remaining <= 0) return true;
+      continue;
+    }
     db::Tag material = si.mesh->materials[rh.hit.primID] ? si.mesh->materials[rh.hit.primID] : si.material;
     auto shadow = shadowShaders_.find(material);
     if (shadow == shadowShaders_.end() || shadow->second.empty()) {
@@ -351,11 +388,57 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
       *result = miColor{0, 0, 0, 0};
       return false;
     }
-    float advance = rh.ray.tfar + eps;
-    origin = Vec3{origin.x + toLight.x * advance, origin.y + toLight.y * advance, origin.z + toLight.z * advance};
-    remaining -= advance;
+    moveOn();
     if (remaining <= 0) return true;
   }
+  return true;
+}
+
+bool Renderer::traceProbe(void* stateIn, const float* direction, const float* origin) {
+  auto* state = static_cast<miState*>(stateIn);
+  if (!scene_ || !state) return false;
+  ++tLocal.secondaryRays;
+  Ray ray;
+  ray.origin = Vec3{origin[0], origin[1], origin[2]};
+  ray.direction = unit(Vec3{direction[0], direction[1], direction[2]});
+  ray.tnear = 0;
+  ray.tfar = 1e30f;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh = rayHitFor(ray);
+  rtcIntersect1(scene_->top(), &context, &rh);
+  for (int culled = 0; rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && culled < 64; ++culled) {
+    if (!culls(scene_->instances()[rh.hit.instID[0]], Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}, ray.direction)) break;
+    rh.ray.tnear = rh.ray.tfar * (1 + 1e-6f) + 1e-6f;
+    rh.ray.tfar = ray.tfar;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_->top(), &context, &rh);
+  }
+  // The hit goes into a state of this thread's that stays valid until its next probe.
+  thread_local miState probe;
+  startState(probe, miRAY_PROBE, ray);
+  probe.parent = state;
+  probe.raster_x = state->raster_x;
+  probe.raster_y = state->raster_y;
+  state->child = &probe;
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  const SceneInstance& si = scene_->instances()[rh.hit.instID[0]];
+  Vec3 geometric = normalToWorld(si.worldToLocal, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
+  if (dot(geometric, ray.direction) > 0) {
+    geometric = Vec3{-geometric.x, -geometric.y, -geometric.z};
+    probe.inv_normal = miTRUE;
+  }
+  probe.dist = rh.ray.tfar;
+  probe.point = mv(Vec3{ray.origin.x + ray.direction.x * rh.ray.tfar, ray.origin.y + ray.direction.y * rh.ray.tfar,
+                        ray.origin.z + ray.direction.z * rh.ray.tfar});
+  probe.normal_geom = probe.normal = mv(geometric);
+  probe.dot_nd = dot(geometric, ray.direction);
+  probe.bary[0] = 1 - rh.hit.u - rh.hit.v;
+  probe.bary[1] = rh.hit.u;
+  probe.bary[2] = rh.hit.v;
+  probe.instance = si.instance;
+  probe.material = si.mesh->materials[rh.hit.primID] ? si.mesh->materials[rh.hit.primID] : si.material;
   return true;
 }
 
@@ -415,26 +498,6 @@ bool Renderer::shadeEnvironment(const Ray& ray, miState* parent, miColor* result
   return shaders_.run(environment_, result, &state);
 }
 
-namespace {
-RTCRayHit rayHitFor(const Ray& ray) {
-  RTCRayHit rh;
-  rh.ray.org_x = ray.origin.x;
-  rh.ray.org_y = ray.origin.y;
-  rh.ray.org_z = ray.origin.z;
-  rh.ray.dir_x = ray.direction.x;
-  rh.ray.dir_y = ray.direction.y;
-  rh.ray.dir_z = ray.direction.z;
-  rh.ray.tnear = ray.tnear;
-  rh.ray.tfar = ray.tfar;
-  rh.ray.time = 0;
-  rh.ray.mask = 0xffffffffu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  return rh;
-}
-}  // namespace
 
 bool Renderer::trace(const Ray& ray, miState* parent, int kind, miColor* result, float rasterX, float rasterY) {
   RTCIntersectContext context;
@@ -573,11 +636,12 @@ bool Renderer::traceSecondary(void* resultOut, void* stateIn, int kind, const fl
     return shadeEnvironment(ray, state, result);
   }
   // The options' trace depths: reflections, refractions (transparency counts as refraction)
-  // and their sum.
+  // and their sum. mi_trace_continue goes on with the same ray and counts nothing.
+  const bool continues = kind == plugins::kContinueRay;
   int reflections = state->reflection_level + (kind == miRAY_REFLECT ? 1 : 0);
-  int refractions = state->refraction_level + (kind == miRAY_REFLECT ? 0 : 1);
-  if (!options_->trace || reflections > options_->reflection_depth || refractions > options_->refraction_depth ||
-      reflections + refractions > options_->trace_depth)
+  int refractions = state->refraction_level + (kind == miRAY_REFLECT || continues ? 0 : 1);
+  if (!continues && (!options_->trace || reflections > options_->reflection_depth ||
+                     refractions > options_->refraction_depth || reflections + refractions > options_->trace_depth))
     return false;
   ++tLocal.secondaryRays;
   Vec3 point{state->point.x, state->point.y, state->point.z};
@@ -590,8 +654,8 @@ bool Renderer::traceSecondary(void* resultOut, void* stateIn, int kind, const fl
   ray.direction = dir;
   ray.tnear = 0;
   ray.tfar = 1e30f;
-  // A transparency ray continues the ray it came from, keeping its type for the shader.
-  int type = kind == miRAY_TRANSPARENT ? miRAY_TRANSPARENT : kind;
+  // A continued ray keeps the type of the ray it continues.
+  int type = continues ? state->type : kind;
   return trace(ray, state, type, result, state->raster_x, state->raster_y);
 }
 
@@ -711,6 +775,8 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   }
   ServicesDuringRender services(shaders_, this);
   stats_.triangles = scene_->triangles();
+  culling_ = opt->face == 'f' || opt->face == 'b';
+  for (const SceneInstance& si : scene_->instances()) culling_ = culling_ || si.face == 'f' || si.face == 'b';
 
   image_.width = cs.xResolution;
   image_.height = cs.yResolution;

@@ -69,6 +69,7 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   bool traceSecondary(void* result, void* state, int kind, const float* direction) override;
   bool lookupTexture(unsigned texture, void* state, const float* coord, int channels, float* out) override;
   bool traceEye(void* result, void* state, const float* origin, const float* direction) override;
+  bool traceProbe(void* state, const float* direction, const float* origin) override;
   const std::vector<unsigned>& globalLights() override;
   const std::vector<unsigned>* instanceLights(unsigned instance) override;
   void* lightParameters(unsigned lightOrInstance) override;
@@ -87,6 +88,8 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   bool shadeEnvironment(const Ray& ray, miState* parent, miColor* result);
   // A zeroed state of this render (camera, options) for a ray of `kind`.
   void startState(miState& state, int kind, const Ray& ray) const;
+  // Whether `face front|back` hides a hit with this object-space normal from a ray along `direction`.
+  bool culls(const SceneInstance& instance, const Vec3& objectNormal, const Vec3& direction) const;
   Vec3 areaSample(const SceneLight& light, int index, const miState* surface) const;
   // Binds every material and light shader the scene uses, before threads start.
   void bindShaders(const db::Database& db);
@@ -99,6 +102,7 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   std::map<db::Tag, plugins::BoundList> lightShaders_;
   std::map<db::Tag, plugins::BoundList> shadowShaders_;  // by material
   bool hasShadowShaders_ = false;
+  bool culling_ = false;  // some `face front|back` applies: shadow rays look at each hit
   const db::Database* db_ = nullptr;
   // The current render's camera and options (for the states of secondary rays).
   db::Tag cameraInstance_ = db::kNullTag;

@@ -103,6 +103,25 @@ miBoolean mi_lookup_vector_texture_x(miVector* vector, miState* state, miTag tex
   return mi_lookup_vector_texture(vector, state, tex, coord);
 }
 
+miBoolean mi_trace_probe_x(miState* state, const miVector* dir, const miVector* org, miUint) {
+  sandray::plugins::RenderServices* s = services("mi_trace_probe");
+  if (!s || !state || !dir || !org) return miFALSE;
+  float d[3] = {dir->x, dir->y, dir->z}, o[3] = {org->x, org->y, org->z};
+  return s->traceProbe(state, d, o) ? miTRUE : miFALSE;
+}
+
+miBoolean mi_trace_probe(miState* state, const miVector* dir, const miVector* org) {
+  return mi_trace_probe_x(state, dir, org, 0);
+}
+
+miBoolean mi_trace_continue(miColor* result, miState* state) {
+  return secondary("mi_trace_continue", result, state, static_cast<miRay_type>(sandray::plugins::kContinueRay), nullptr);
+}
+
+// Shadow segments: sandray's shadow walk goes from occluder to occluder itself, so a shadow
+// shader that hands on to the next segment has nothing left to do.
+miBoolean mi_trace_shadow_seg(miColor* result, miState* state) { return result && state ? miTRUE : miFALSE; }
+
 miBoolean mi_trace_shadow(miColor* result, miState* state) {
   sandray::plugins::RenderServices* s = services("mi_trace_shadow");
   if (!s || !result || !state) return miFALSE;

@@ -106,27 +106,6 @@ void mi_flush_cache(miState *state) {
   unavailable("mi_flush_cache", kRenderer);
 }
 
-miBoolean mi_trace_probe(miState *state, const miVector *dir, const miVector *org) {
-  unavailable("mi_trace_probe", kRenderer);
-  return miFALSE;
-}
-
-miBoolean mi_trace_probe_x(miState *state, const miVector *dir, const miVector *org, miUint flags) {
-  unavailable("mi_trace_probe_x", kRenderer);
-  return miFALSE;
-}
-
-miBoolean mi_trace_continue(miColor *result, miState *state) {
-  unavailable("mi_trace_continue", kRenderer);
-  return miFALSE;
-}
-
-
-miBoolean mi_trace_shadow_seg(miColor *result, miState *state) {
-  unavailable("mi_trace_shadow_seg", kRenderer);
-  return miFALSE;
-}
-
 miBoolean mi_continue_shadow_seg(miColor *result, miState *state) {
   unavailable("mi_continue_shadow_seg", kRenderer);
   return miFALSE;

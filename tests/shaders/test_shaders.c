@@ -345,3 +345,26 @@ DLLEXPORT miBoolean t_lights(miColor* result, miState* state, struct t_lights_pa
   result->a = (miScalar)global;
   return miTRUE;
 }
+
+/* t_probe: probes on along the ray from just past the hit; r = the distance to what it
+   finds, g = 1 if it found something */
+DLLEXPORT int t_probe_version(void) { return 1; }
+DLLEXPORT miBoolean t_probe(miColor* result, miState* state, void* p) {
+  miVector org;
+  (void)p;
+  org.x = state->point.x + state->dir.x * 0.001f;
+  org.y = state->point.y + state->dir.y * 0.001f;
+  org.z = state->point.z + state->dir.z * 0.001f;
+  result->g = mi_trace_probe(state, &state->dir, &org) ? 1.0f : 0.0f;
+  result->r = state->child ? (miScalar)state->child->dist : -1;
+  result->b = 0;
+  result->a = 1;
+  return miTRUE;
+}
+
+/* t_continue: what is behind, by mi_trace_continue or (transparent on) mi_trace_transparent */
+struct t_continue_params { miBoolean transparent; };
+DLLEXPORT int t_continue_version(void) { return 1; }
+DLLEXPORT miBoolean t_continue(miColor* result, miState* state, struct t_continue_params* p) {
+  return *mi_eval_boolean(&p->transparent) ? mi_trace_transparent(result, state) : mi_trace_continue(result, state);
+}
