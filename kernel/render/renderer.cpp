@@ -15,6 +15,7 @@
 #include <tbb/task_arena.h>
 
 #include "render/pixel_filter.h"
+#include "render/ray_math.h"
 #include "render/progress_bar.h"
 #include "render/sample_pattern.h"
 #include "shader.h"
@@ -23,49 +24,6 @@ namespace sandray::render {
 namespace {
 
 const mi::Statement* find(const mi::Element& e, const char* keyword) { return mi::lastStatement(e, keyword); }
-
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3 cross(const Vec3& a, const Vec3& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-float dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3 unit(const Vec3& v) {
-  float l = std::sqrt(dot(v, v));
-  return l > 0 ? Vec3{v.x / l, v.y / l, v.z / l} : v;
-}
-miVector mv(const Vec3& v) { return miVector{v.x, v.y, v.z}; }
-
-// A normal from object space to world space: with row vectors, n_world = n_object * (world-to-local)^T.
-Vec3 normalToWorld(const Matrix4& worldToLocal, const Vec3& n) {
-  const Matrix4& m = worldToLocal;
-  return unit(Vec3{n.x * m[0] + n.y * m[1] + n.z * m[2], n.x * m[4] + n.y * m[5] + n.z * m[6],
-                   n.x * m[8] + n.y * m[9] + n.z * m[10]});
-}
-
-// How far a spawned ray starts off its surface. The hit point is off by a few float spacings
-// of the largest magnitude on its way (its coordinates, the length of the ray that found it),
-// so the offset is a fixed number of those spacings: a relative 1e-4 would be ten units at 1e5.
-float surfaceOffset(const Vec3& p, double incomingLength) {
-  float scale = std::max({1.0f, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z), static_cast<float>(incomingLength)});
-  return scale * 64 * FLT_EPSILON;
-}
-
-RTCRayHit rayHitFor(const Ray& ray) {
-  RTCRayHit rh;
-  rh.ray.org_x = ray.origin.x;
-  rh.ray.org_y = ray.origin.y;
-  rh.ray.org_z = ray.origin.z;
-  rh.ray.dir_x = ray.direction.x;
-  rh.ray.dir_y = ray.direction.y;
-  rh.ray.dir_z = ray.direction.z;
-  rh.ray.tnear = ray.tnear;
-  rh.ray.tfar = ray.tfar;
-  rh.ray.time = 0;
-  rh.ray.mask = 0xffffffffu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  return rh;
-}
 
 // The camera's `output` statements: [data type] [file type] file name.
 struct Output {
@@ -101,62 +59,9 @@ std::vector<Output> outputsOf(const mi::Element& camera, const miOptions* option
 
 }  // namespace
 
+thread_local RayCounters tCounters;
+
 Renderer::Renderer(plugins::ShaderHost& shaders) : shaders_(shaders) {}
-
-namespace {
-// Two orthonormal vectors perpendicular to `n`.
-void basisAround(const Vec3& n, Vec3& a, Vec3& b) {
-  Vec3 axis = std::fabs(n.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-  a = unit(cross(n, axis));
-  b = cross(n, a);
-}
-}  // namespace
-
-// Sample `index` of an area light: stratified over the u x v grid of the shape, jittered by
-// numbers keyed by the pixel and the sample (deterministic like everything else).
-Vec3 Renderer::areaSample(const SceneLight& l, int index, const miState* surface) const {
-  int iu = index % l.samplesU, iv = index / l.samplesU;
-  int px = static_cast<int>(std::floor(surface->raster_x)), py = static_cast<int>(std::floor(surface->raster_y));
-  uint32_t key = static_cast<uint32_t>(index) * 7919u + l.instance * 104729u;
-  float su = (iu + sampleRandom(px, py, key, 11)) / l.samplesU;
-  float sv = (iv + sampleRandom(px, py, key, 12)) / l.samplesV;
-  const Vec3& o = l.origin;
-  const float pi = 3.14159265358979f;
-  switch (l.area) {
-    case AreaShape::Rectangle:
-      return Vec3{o.x + (su - 0.5f) * l.edgeU.x + (sv - 0.5f) * l.edgeV.x, o.y + (su - 0.5f) * l.edgeU.y + (sv - 0.5f) * l.edgeV.y,
-                  o.z + (su - 0.5f) * l.edgeU.z + (sv - 0.5f) * l.edgeV.z};
-    case AreaShape::Disc: {
-      Vec3 a, b;
-      basisAround(unit(l.edgeU), a, b);
-      float r = l.radius * std::sqrt(su), phi = 2 * pi * sv;
-      float x = r * std::cos(phi), y = r * std::sin(phi);
-      return Vec3{o.x + x * a.x + y * b.x, o.y + x * a.y + y * b.y, o.z + x * a.z + y * b.z};
-    }
-    case AreaShape::Sphere: {
-      float z = 1 - 2 * su, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * pi * sv;
-      return Vec3{o.x + l.radius * r * std::cos(phi), o.y + l.radius * r * std::sin(phi), o.z + l.radius * z};
-    }
-    case AreaShape::Cylinder: {
-      Vec3 axis = l.edgeU, a, b;
-      basisAround(unit(axis), a, b);
-      float phi = 2 * pi * sv, t = su - 0.5f;
-      float x = l.radius * std::cos(phi), y = l.radius * std::sin(phi);
-      return Vec3{o.x + t * axis.x + x * a.x + y * b.x, o.y + t * axis.y + x * a.y + y * b.y, o.z + t * axis.z + x * a.z + y * b.z};
-    }
-    case AreaShape::None: break;
-  }
-  return o;
-}
-
-namespace {
-// Counted per thread and added up after each row: shared counters per ray would make the
-// threads fight over one cache line.
-struct LocalCounters {
-  uint64_t eyeRays = 0, hits = 0, shaderCalls = 0, badSamples = 0, lightSamples = 0, shadowRays = 0, secondaryRays = 0;
-};
-thread_local LocalCounters tLocal;
-}  // namespace
 
 namespace {
 // Registers the renderer's services with the shader host for the duration of a render.
@@ -169,282 +74,9 @@ struct ServicesDuringRender {
 };
 }  // namespace
 
-bool Renderer::sampleLight(void* resultOut, void* directionOut, float* dotNl, void* stateIn, unsigned lightInstance,
-                           int* samples) {
-  auto* result = static_cast<miColor*>(resultOut);
-  auto* direction = static_cast<miVector*>(directionOut);
-  auto* surface = static_cast<miState*>(stateIn);
-  const SceneLight* light = scene_ ? scene_->light(lightInstance) : nullptr;
-  if (!light || !db_) return false;
-  if (*samples >= light->samples()) return false;  // point, spot and directional lights have one sample
-  int index = (*samples)++;
-  ++tLocal.lightSamples;
-  *result = miColor{0, 0, 0, 0};
-  miState ls = *surface;
-  ls.parent = surface;
-  ls.child = nullptr;
-  ls.type = miRAY_LIGHT;
-  ls.light_instance = lightInstance;
-  ls.instance = lightInstance;
-  Vec3 point{surface->point.x, surface->point.y, surface->point.z};
-  Vec3 fromLight;
-  if (light->kind == LightKind::Directional) {
-    fromLight = light->direction;
-    ls.org = surface->point;
-    ls.dist = 0;
-  } else {
-    Vec3 from = light->area == AreaShape::None ? light->origin : areaSample(*light, index, surface);
-    Vec3 d = sub(point, from);
-    float dist = std::sqrt(dot(d, d));
-    if (dist <= 0) return false;
-    fromLight = Vec3{d.x / dist, d.y / dist, d.z / dist};
-    ls.org = mv(from);
-    ls.dist = dist;
-  }
-  ls.dir = mv(fromLight);
-  Vec3 toLight{-fromLight.x, -fromLight.y, -fromLight.z};
-  *direction = mv(toLight);
-  *dotNl = dot(Vec3{surface->normal.x, surface->normal.y, surface->normal.z}, toLight);
-  ls.dot_nd = -*dotNl;
-  auto bound = lightShaders_.find(light->light);
-  if (bound == lightShaders_.end() || bound->second.empty()) return false;
-  ++tLocal.shaderCalls;
-  if (!shaders_.run(bound->second, result, &ls)) {
-    *result = miColor{0, 0, 0, 0};
-    return false;
-  }
-  return true;
-}
-
-const std::vector<unsigned>& Renderer::globalLights() {
-  static const std::vector<unsigned> none;
-  return scene_ ? scene_->lightInstances() : none;
-}
-
-const std::vector<unsigned>* Renderer::instanceLights(unsigned instance) {
-  return scene_ ? scene_->instanceLights(instance) : nullptr;
-}
-
-void* Renderer::lightParameters(unsigned tag) {
-  if (!scene_) return nullptr;
-  for (const SceneLight& l : scene_->lights())
-    if (l.instance == tag || l.light == tag) {
-      auto bound = lightShaders_.find(l.light);
-      if (bound == lightShaders_.end() || bound->second.empty()) return nullptr;
-      return bound->second.front()->params;
-    }
-  return nullptr;
-}
-
-bool Renderer::lookupTexture(unsigned tag, void* stateIn, const float* coord, int channels, float* out) {
-  auto* state = static_cast<miState*>(stateIn);
-  const db::StoredElement* e = db_ ? db_->get(tag) : nullptr;
-  if (!e || e->element.kind != mi::ElementKind::Texture) return false;
-  if (!e->element.shaders.empty()) {
-    // A shader texture: its shader list, with state->tex at the lookup coordinate.
-    const plugins::BoundList* list;
-    {
-      std::lock_guard<std::mutex> guard(textureLock_);
-      auto it = textureShaders_.find(tag);
-      if (it == textureShaders_.end()) {
-        plugins::BoundList bound;
-        if (!shaders_.bindShared(e->element.shaders, bound)) bound.clear();
-        it = textureShaders_.emplace(tag, std::move(bound)).first;
-      }
-      list = &it->second;
-    }
-    if (list->empty() || !state) return false;
-    miState ts = *state;
-    ts.tex = miVector{coord[0], coord[1], coord[2]};
-    uint64_t result[8] = {};
-    bool ok = shaders_.run(*list, result, &ts);
-    const float* f = reinterpret_cast<const float*>(result);
-    for (int k = 0; k < channels; ++k) out[k] = f[k];
-    return ok;
-  }
-  std::string file = e->element.item;
-  if (!file.empty() && file[0] != '/' && e->element.location.known()) {
-    // Relative names: the working folder first, then the folder of the file that named it.
-    std::FILE* f = std::fopen(file.c_str(), "rb");
-    if (f) {
-      std::fclose(f);
-    } else {
-      const std::string& scene = FileNames::name(e->element.location.file);
-      size_t slash = scene.rfind('/');
-      if (slash != std::string::npos) file = scene.substr(0, slash + 1) + file;
-    }
-  }
-  bool filtered = false;
-  for (const mi::Statement& s : e->element.statements) filtered = filtered || s.keyword == "filter";
-  std::string error;
-  if (textures_.lookup(file, coord[0], coord[1], filtered, channels, out, error)) return true;
-  {
-    std::lock_guard<std::mutex> guard(textureLock_);
-    if (!textureFailed_[tag] && messages_) {
-      textureFailed_[tag] = true;
-      messages_->error(Module::Image, e->element.location,
-                       "texture \"" + e->element.name + "\": cannot read \"" + file + "\": " + error);
-    }
-  }
-  const float magenta[4] = {1, 0, 1, 1};  // visible, so that a missing texture is noticed
-  for (int k = 0; k < channels; ++k) out[k] = magenta[k < 4 ? k : 3];
-  return false;
-}
-
-bool Renderer::traceEye(void* resultOut, void* stateIn, const float* origin, const float* direction) {
-  auto* state = static_cast<miState*>(stateIn);
-  if (!scene_) return false;
-  Ray ray;
-  ray.origin = Vec3{origin[0], origin[1], origin[2]};
-  ray.direction = unit(Vec3{direction[0], direction[1], direction[2]});
-  ray.tnear = camera_ ? camera_->clip.min : 0;
-  ray.tfar = camera_ ? camera_->clip.max : 1e30f;
-  return trace(ray, state, miRAY_EYE, static_cast<miColor*>(resultOut), state->raster_x, state->raster_y);
-}
-
-bool Renderer::culls(const SceneInstance& instance, const Vec3& objectNormal, const Vec3& direction) const {
-  char face = instance.face ? instance.face : (options_ ? options_->face : 'a');
-  if (face == 'a' || face == 0) return false;
-  bool back = dot(normalToWorld(instance.worldToLocal, objectNormal), direction) > 0;
-  return (face == 'f' && back) || (face == 'b' && !back);
-}
-
-bool Renderer::traceShadow(void* resultOut, void* stateIn) {
-  auto* result = static_cast<miColor*>(resultOut);
-  auto* ls = static_cast<miState*>(stateIn);
-  const miState* surface = ls->parent;
-  if (!surface || !scene_ || (options_ && options_->shadow == 0)) return true;  // `shadow off`
-  ++tLocal.shadowRays;
-  Vec3 point{surface->point.x, surface->point.y, surface->point.z};
-  Vec3 toLight{-ls->dir.x, -ls->dir.y, -ls->dir.z};
-  // Leave the surface on the light's side.
-  Vec3 ng{surface->normal_geom.x, surface->normal_geom.y, surface->normal_geom.z};
-  if (dot(ng, toLight) < 0) ng = Vec3{-ng.x, -ng.y, -ng.z};
-  float eps = surfaceOffset(point, surface->dist);
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRay ray;
-  std::memset(&ray, 0, sizeof ray);
-  ray.org_x = point.x + ng.x * eps;
-  ray.org_y = point.y + ng.y * eps;
-  ray.org_z = point.z + ng.z * eps;
-  ray.dir_x = toLight.x;
-  ray.dir_y = toLight.y;
-  ray.dir_z = toLight.z;
-  ray.tnear = 0;
-  ray.tfar = ls->dist > 0 ? static_cast<float>(ls->dist) * (1 - 1e-5f) - eps : 1e30f;
-  if (ray.tfar <= 0) return true;  // the light is closer than the offset: nothing fits between
-  ray.mask = 0xffffffffu;
-  if (!hasShadowShaders_ && !culling_) {
-    rtcOccluded1(scene_->top(), &context, &ray);
-    if (ray.tfar < 0) {  // Embree sets tfar to -inf when something is in the way
-      *result = miColor{0, 0, 0, 0};
-      return false;
-    }
-    return true;
-  }
-  // Occluders are met in order from the surface to the light (`shadow sort`; any order is
-  // right for `shadow on`): culled faces are passed, those whose material has a shadow
-  // shader filter the light, any other blocks it.
-  float remaining = ray.tfar;
-  Vec3 origin{ray.org_x, ray.org_y, ray.org_z};
-  for (int steps = 0; steps < 256; ++steps) {
-    RTCRayHit rh;
-    std::memset(&rh, 0, sizeof rh);
-    rh.ray.org_x = origin.x, rh.ray.org_y = origin.y, rh.ray.org_z = origin.z;
-    rh.ray.dir_x = toLight.x, rh.ray.dir_y = toLight.y, rh.ray.dir_z = toLight.z;
-    rh.ray.tnear = 0, rh.ray.tfar = remaining, rh.ray.mask = 0xffffffffu;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene_->top(), &context, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return true;
-    const SceneInstance& si = scene_->instances()[rh.hit.instID[0]];
-    float advance = rh.ray.tfar + eps;
-    auto moveOn = [&] {
-      origin = Vec3{origin.x + toLight.x * advance, origin.y + toLight.y * advance, origin.z + toLight.z * advance};
-      remaining -= advance;
-    };
-    if (culls(si, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}, toLight)) {
-      moveOn();
-      if (remaining <= 0) return true;
-      continue;
-    }
-    db::Tag material = si.mesh->materials[rh.hit.primID] ? si.mesh->materials[rh.hit.primID] : si.material;
-    auto shadow = shadowShaders_.find(material);
-    if (shadow == shadowShaders_.end() || shadow->second.empty()) {
-      *result = miColor{0, 0, 0, 0};
-      return false;
-    }
-    miState ss = *ls;
-    ss.parent = ls;
-    ss.type = miRAY_SHADOW;
-    ss.material = material;
-    ss.instance = si.instance;
-    Vec3 hit{origin.x + toLight.x * rh.ray.tfar, origin.y + toLight.y * rh.ray.tfar, origin.z + toLight.z * rh.ray.tfar};
-    ss.point = mv(hit);
-    ss.dist = rh.ray.tfar;
-    ++tLocal.shaderCalls;
-    if (!shaders_.run(shadow->second, result, &ss) || (result->r <= 0 && result->g <= 0 && result->b <= 0)) {
-      *result = miColor{0, 0, 0, 0};
-      return false;
-    }
-    moveOn();
-    if (remaining <= 0) return true;
-  }
-  return true;
-}
-
-bool Renderer::traceProbe(void* stateIn, const float* direction, const float* origin) {
-  auto* state = static_cast<miState*>(stateIn);
-  if (!scene_ || !state) return false;
-  ++tLocal.secondaryRays;
-  Ray ray;
-  ray.origin = Vec3{origin[0], origin[1], origin[2]};
-  ray.direction = unit(Vec3{direction[0], direction[1], direction[2]});
-  ray.tnear = 0;
-  ray.tfar = 1e30f;
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRayHit rh = rayHitFor(ray);
-  rtcIntersect1(scene_->top(), &context, &rh);
-  for (int culled = 0; rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && culled < 64; ++culled) {
-    if (!culls(scene_->instances()[rh.hit.instID[0]], Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}, ray.direction)) break;
-    rh.ray.tnear = rh.ray.tfar * (1 + 1e-6f) + 1e-6f;
-    rh.ray.tfar = ray.tfar;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene_->top(), &context, &rh);
-  }
-  // The hit goes into a state of this thread's that stays valid until its next probe.
-  thread_local miState probe;
-  startState(probe, miRAY_PROBE, ray);
-  probe.parent = state;
-  probe.raster_x = state->raster_x;
-  probe.raster_y = state->raster_y;
-  state->child = &probe;
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  const SceneInstance& si = scene_->instances()[rh.hit.instID[0]];
-  Vec3 geometric = normalToWorld(si.worldToLocal, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
-  if (dot(geometric, ray.direction) > 0) {
-    geometric = Vec3{-geometric.x, -geometric.y, -geometric.z};
-    probe.inv_normal = miTRUE;
-  }
-  probe.dist = rh.ray.tfar;
-  probe.point = mv(Vec3{ray.origin.x + ray.direction.x * rh.ray.tfar, ray.origin.y + ray.direction.y * rh.ray.tfar,
-                        ray.origin.z + ray.direction.z * rh.ray.tfar});
-  probe.normal_geom = probe.normal = mv(geometric);
-  probe.dot_nd = dot(geometric, ray.direction);
-  probe.bary[0] = 1 - rh.hit.u - rh.hit.v;
-  probe.bary[1] = rh.hit.u;
-  probe.bary[2] = rh.hit.v;
-  probe.instance = si.instance;
-  probe.material = si.mesh->materials[rh.hit.primID] ? si.mesh->materials[rh.hit.primID] : si.material;
-  return true;
-}
-
 bool Renderer::sample(float x, float y, float rgba[4]) {
   Ray ray = eyeCamera_->primaryRay(x, y);
-  ++tLocal.eyeRays;
+  ++tCounters.eyeRays;
   miColor color{0, 0, 0, 0};
   bool answered;
   if (lens_.empty()) {
@@ -463,48 +95,15 @@ bool Renderer::sample(float x, float y, float rgba[4]) {
 void Renderer::batchDone() {
   {
     std::lock_guard<std::mutex> hold(statsLock_);
-    stats_.eyeRays += tLocal.eyeRays;
-    stats_.hits += tLocal.hits;
-    stats_.shaderCalls += tLocal.shaderCalls;
-    stats_.badSamples += tLocal.badSamples;
-    stats_.lightSamples += tLocal.lightSamples;
-    stats_.shadowRays += tLocal.shadowRays;
-    stats_.secondaryRays += tLocal.secondaryRays;
+    stats_.eyeRays += tCounters.eyeRays;
+    stats_.hits += tCounters.hits;
+    stats_.shaderCalls += tCounters.shaderCalls;
+    stats_.badSamples += tCounters.badSamples;
+    stats_.lightSamples += tCounters.lightSamples;
+    stats_.shadowRays += tCounters.shadowRays;
+    stats_.secondaryRays += tCounters.secondaryRays;
   }
-  tLocal = LocalCounters{};
-}
-
-void Renderer::startState(miState& state, int kind, const Ray& ray) const {
-  std::memset(&state, 0, sizeof state);
-  state.version = MI_STATE_VERSION;
-  state.camera_inst = cameraInstance_;
-  state.camera = camera_;
-  state.options = options_;
-  state.type = static_cast<miRay_type>(kind);
-  state.org = mv(ray.origin);
-  state.dir = mv(ray.direction);
-}
-
-bool Renderer::shadeEnvironment(const Ray& ray, miState* parent, miColor* result) {
-  if (environment_.empty()) return false;
-  miState state;
-  startState(state, miRAY_ENVIRONMENT, ray);
-  state.parent = parent;
-  if (parent) {
-    state.reflection_level = parent->reflection_level;
-    state.refraction_level = parent->refraction_level;
-  }
-  ++tLocal.shaderCalls;
-  return shaders_.run(environment_, result, &state);
-}
-
-
-bool Renderer::trace(const Ray& ray, miState* parent, int kind, miColor* result, float rasterX, float rasterY) {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRayHit rh = rayHitFor(ray);
-  rtcIntersect1(scene_->top(), &context, &rh);
-  return shadeHit(ray, rh, parent, kind, result, rasterX, rasterY);
+  tCounters = RayCounters{};
 }
 
 void Renderer::sampleMany(int count, const float* xy, float* rgba, uint8_t* answered) {
@@ -522,7 +121,7 @@ void Renderer::sampleMany(int count, const float* xy, float* rgba, uint8_t* answ
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcIntersect1M(scene_->top(), &context, hits.data(), static_cast<unsigned>(count), sizeof(RTCRayHit));
-  tLocal.eyeRays += uint64_t(count);
+  tCounters.eyeRays += uint64_t(count);
   for (int k = 0; k < count; ++k) {
     miColor color{0, 0, 0, 0};
     answered[k] = shadeHit(rays[k], hits[k], nullptr, miRAY_EYE, &color, xy[2 * k], xy[2 * k + 1]) &&
@@ -534,129 +133,11 @@ bool Renderer::finiteSample(const miColor& color, float rgba[4]) {
   const float col[4] = {color.r, color.g, color.b, color.a};
   for (float f : col)
     if (!std::isfinite(f)) {
-      ++tLocal.badSamples;
+      ++tCounters.badSamples;
       return false;
     }
   std::copy(col, col + 4, rgba);
   return true;
-}
-
-bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, miState* parent, int kind, miColor* result, float rasterX,
-                        float rasterY) {
-  // `face front` or `face back` (options, or the instance's own) skips hits on the other side.
-  const SceneInstance* hitInstance = nullptr;
-  Vec3 geometric;
-  for (int culled = 0;; ++culled) {
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return shadeEnvironment(ray, parent, result);
-    hitInstance = &scene_->instances()[rh.hit.instID[0]];
-    // Embree's geometric normal, cross(v1 - v0, v2 - v0), is in the object's space.
-    geometric = normalToWorld(hitInstance->worldToLocal, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
-    char face = hitInstance->face ? hitInstance->face : (options_ ? options_->face : 'a');
-    bool back = dot(geometric, ray.direction) > 0;
-    if (culled >= 64 || face == 'a' || face == 0 || (face == 'f' && !back) || (face == 'b' && back)) break;
-    rh.ray.tnear = rh.ray.tfar * (1 + 1e-6f) + 1e-6f;  // on past the culled side
-    rh.ray.tfar = ray.tfar;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    rtcIntersect1(scene_->top(), &context, &rh);
-  }
-  ++tLocal.hits;
-  const SceneInstance& si = *hitInstance;
-  const Mesh& mesh = *si.mesh;
-  uint32_t prim = rh.hit.primID;
-  uint32_t i0 = 0, i1 = 0, i2 = 0;  // the vertices, read only when there is per-vertex data
-  if (!mesh.normals.empty() || !mesh.uvs.empty()) {
-    i0 = mesh.indices[size_t(prim) * 3];
-    i1 = mesh.indices[size_t(prim) * 3 + 1];
-    i2 = mesh.indices[size_t(prim) * 3 + 2];
-  }
-  float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
-  Vec3 shading = geometric;
-  if (!mesh.normals.empty()) {
-    const float *n0 = &mesh.normals[size_t(i0) * 3], *n1 = &mesh.normals[size_t(i1) * 3], *n2 = &mesh.normals[size_t(i2) * 3];
-    shading = normalToWorld(si.worldToLocal, Vec3{w * n0[0] + u * n1[0] + v * n2[0], w * n0[1] + u * n1[1] + v * n2[1],
-                                                  w * n0[2] + u * n1[2] + v * n2[2]});
-  }
-  miState state;
-  startState(state, kind, ray);
-  state.raster_x = parent ? parent->raster_x : rasterX;
-  state.raster_y = parent ? parent->raster_y : rasterY;
-  state.parent = parent;
-  if (parent) {
-    parent->child = &state;
-    state.reflection_level = parent->reflection_level + (kind == miRAY_REFLECT ? 1 : 0);
-    state.refraction_level = parent->refraction_level + (kind == miRAY_REFRACT ? 1 : 0);
-    state.ior_in = parent->ior;
-  }
-  state.dist = rh.ray.tfar;
-  Vec3 hit{ray.origin.x + ray.direction.x * rh.ray.tfar, ray.origin.y + ray.direction.y * rh.ray.tfar,
-           ray.origin.z + ray.direction.z * rh.ray.tfar};
-  state.point = mv(hit);
-  // Normals face the ray; a back-side hit is flagged.
-  if (dot(geometric, ray.direction) > 0) {
-    geometric = Vec3{-geometric.x, -geometric.y, -geometric.z};
-    shading = Vec3{-shading.x, -shading.y, -shading.z};
-    state.inv_normal = miTRUE;
-  }
-  state.normal_geom = mv(geometric);
-  state.normal = mv(shading);
-  state.dot_nd = dot(shading, ray.direction);
-  state.bary[0] = w;
-  state.bary[1] = u;
-  state.bary[2] = v;
-  state.instance = si.instance;
-  miVector uv{0, 0, 0};
-  if (!mesh.uvs.empty()) {
-    const float *t0 = &mesh.uvs[size_t(i0) * 3], *t1 = &mesh.uvs[size_t(i1) * 3], *t2 = &mesh.uvs[size_t(i2) * 3];
-    uv = miVector{w * t0[0] + u * t1[0] + v * t2[0], w * t0[1] + u * t1[1] + v * t2[1], w * t0[2] + u * t1[2] + v * t2[2]};
-    state.tex_list = &uv;
-    state.tex = uv;
-  }
-  db::Tag material = mesh.materials[prim] ? mesh.materials[prim] : si.material;
-  state.material = material;
-  bool shaded = false;
-  if (const plugins::BoundList* shaders = material ? materialShaders(material) : nullptr) {
-    ++tLocal.shaderCalls;
-    shaded = shaders_.run(*shaders, result, &state);
-  }
-  if (parent) parent->child = nullptr;
-  return shaded;  // no material: nothing to shade, as a hull
-}
-
-bool Renderer::traceSecondary(void* resultOut, void* stateIn, int kind, const float* direction) {
-  auto* result = static_cast<miColor*>(resultOut);
-  auto* state = static_cast<miState*>(stateIn);
-  if (!scene_ || !options_) return false;
-  if (kind == miRAY_ENVIRONMENT) {
-    Ray ray;
-    ray.origin = Vec3{state->point.x, state->point.y, state->point.z};
-    ray.direction = unit(Vec3{direction[0], direction[1], direction[2]});
-    return shadeEnvironment(ray, state, result);
-  }
-  // The options' trace depths: reflections, refractions (transparency counts as refraction)
-  // and their sum. mi_trace_continue goes on with the same ray and counts nothing.
-  const bool continues = kind == plugins::kContinueRay;
-  int reflections = state->reflection_level + (kind == miRAY_REFLECT ? 1 : 0);
-  int refractions = state->refraction_level + (kind == miRAY_REFLECT || continues ? 0 : 1);
-  if (!continues && (!options_->trace || reflections > options_->reflection_depth ||
-                     refractions > options_->refraction_depth || reflections + refractions > options_->trace_depth))
-    return false;
-  ++tLocal.secondaryRays;
-  Vec3 point{state->point.x, state->point.y, state->point.z};
-  Vec3 dir = direction ? unit(Vec3{direction[0], direction[1], direction[2]}) : Vec3{state->dir.x, state->dir.y, state->dir.z};
-  Vec3 ng{state->normal_geom.x, state->normal_geom.y, state->normal_geom.z};
-  if (dot(ng, dir) < 0) ng = Vec3{-ng.x, -ng.y, -ng.z};  // leave on the side the ray goes to
-  float eps = surfaceOffset(point, state->dist);
-  Ray ray;
-  ray.origin = Vec3{point.x + ng.x * eps, point.y + ng.y * eps, point.z + ng.z * eps};
-  ray.direction = dir;
-  ray.tnear = 0;
-  ray.tfar = 1e30f;
-  // A continued ray keeps the type of the ray it continues.
-  int type = continues ? state->type : kind;
-  return trace(ray, state, type, result, state->raster_x, state->raster_y);
 }
 
 void Renderer::bindShaders(const db::Database& db) {

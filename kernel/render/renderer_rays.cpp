@@ -1,0 +1,230 @@
+// Renderer, rays: tracing and shading hits, the environment, secondary, eye and probe rays.
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "render/ray_math.h"
+#include "shader.h"
+
+namespace sandray::render {
+
+void Renderer::startState(miState& state, int kind, const Ray& ray) const {
+  std::memset(&state, 0, sizeof state);
+  state.version = MI_STATE_VERSION;
+  state.camera_inst = cameraInstance_;
+  state.camera = camera_;
+  state.options = options_;
+  state.type = static_cast<miRay_type>(kind);
+  state.org = mv(ray.origin);
+  state.dir = mv(ray.direction);
+}
+
+bool Renderer::culls(const SceneInstance& instance, const Vec3& objectNormal, const Vec3& direction) const {
+  char face = instance.face ? instance.face : (options_ ? options_->face : 'a');
+  if (face == 'a' || face == 0) return false;
+  bool back = dot(normalToWorld(instance.worldToLocal, objectNormal), direction) > 0;
+  return (face == 'f' && back) || (face == 'b' && !back);
+}
+
+bool Renderer::trace(const Ray& ray, miState* parent, int kind, miColor* result, float rasterX, float rasterY) {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh = rayHitFor(ray);
+  rtcIntersect1(scene_->top(), &context, &rh);
+  return shadeHit(ray, rh, parent, kind, result, rasterX, rasterY);
+}
+
+bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, miState* parent, int kind, miColor* result, float rasterX,
+                        float rasterY) {
+  // `face front` or `face back` (options, or the instance's own) skips hits on the other side.
+  const SceneInstance* hitInstance = nullptr;
+  Vec3 geometric;
+  for (int culled = 0;; ++culled) {
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return shadeEnvironment(ray, parent, result);
+    hitInstance = &scene_->instances()[rh.hit.instID[0]];
+    // Embree's geometric normal, cross(v1 - v0, v2 - v0), is in the object's space.
+    Vec3 objectNormal{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+    if (culled >= 64 || !culls(*hitInstance, objectNormal, ray.direction)) {
+      geometric = normalToWorld(hitInstance->worldToLocal, objectNormal);
+      break;
+    }
+    rh.ray.tnear = rh.ray.tfar * (1 + 1e-6f) + 1e-6f;  // on past the culled side
+    rh.ray.tfar = ray.tfar;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcIntersect1(scene_->top(), &context, &rh);
+  }
+  ++tCounters.hits;
+  const SceneInstance& si = *hitInstance;
+  const Mesh& mesh = *si.mesh;
+  uint32_t prim = rh.hit.primID;
+  uint32_t i0 = 0, i1 = 0, i2 = 0;  // the vertices, read only when there is per-vertex data
+  if (!mesh.normals.empty() || !mesh.uvs.empty()) {
+    i0 = mesh.indices[size_t(prim) * 3];
+    i1 = mesh.indices[size_t(prim) * 3 + 1];
+    i2 = mesh.indices[size_t(prim) * 3 + 2];
+  }
+  float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
+  Vec3 shading = geometric;
+  if (!mesh.normals.empty()) {
+    const float *n0 = &mesh.normals[size_t(i0) * 3], *n1 = &mesh.normals[size_t(i1) * 3], *n2 = &mesh.normals[size_t(i2) * 3];
+    shading = normalToWorld(si.worldToLocal, Vec3{w * n0[0] + u * n1[0] + v * n2[0], w * n0[1] + u * n1[1] + v * n2[1],
+                                                  w * n0[2] + u * n1[2] + v * n2[2]});
+  }
+  miState state;
+  startState(state, kind, ray);
+  state.raster_x = parent ? parent->raster_x : rasterX;
+  state.raster_y = parent ? parent->raster_y : rasterY;
+  state.parent = parent;
+  if (parent) {
+    parent->child = &state;
+    state.reflection_level = parent->reflection_level + (kind == miRAY_REFLECT ? 1 : 0);
+    state.refraction_level = parent->refraction_level + (kind == miRAY_REFRACT ? 1 : 0);
+    state.ior_in = parent->ior;
+  }
+  state.dist = rh.ray.tfar;
+  Vec3 hit{ray.origin.x + ray.direction.x * rh.ray.tfar, ray.origin.y + ray.direction.y * rh.ray.tfar,
+           ray.origin.z + ray.direction.z * rh.ray.tfar};
+  state.point = mv(hit);
+  // Normals face the ray; a back-side hit is flagged.
+  if (dot(geometric, ray.direction) > 0) {
+    geometric = Vec3{-geometric.x, -geometric.y, -geometric.z};
+    shading = Vec3{-shading.x, -shading.y, -shading.z};
+    state.inv_normal = miTRUE;
+  }
+  state.normal_geom = mv(geometric);
+  state.normal = mv(shading);
+  state.dot_nd = dot(shading, ray.direction);
+  state.bary[0] = w;
+  state.bary[1] = u;
+  state.bary[2] = v;
+  state.instance = si.instance;
+  miVector uv{0, 0, 0};
+  if (!mesh.uvs.empty()) {
+    const float *t0 = &mesh.uvs[size_t(i0) * 3], *t1 = &mesh.uvs[size_t(i1) * 3], *t2 = &mesh.uvs[size_t(i2) * 3];
+    uv = miVector{w * t0[0] + u * t1[0] + v * t2[0], w * t0[1] + u * t1[1] + v * t2[1], w * t0[2] + u * t1[2] + v * t2[2]};
+    state.tex_list = &uv;
+    state.tex = uv;
+  }
+  db::Tag material = mesh.materials[prim] ? mesh.materials[prim] : si.material;
+  state.material = material;
+  bool shaded = false;
+  if (const plugins::BoundList* shaders = material ? materialShaders(material) : nullptr) {
+    ++tCounters.shaderCalls;
+    shaded = shaders_.run(*shaders, result, &state);
+  }
+  if (parent) parent->child = nullptr;
+  return shaded;  // no material: nothing to shade, as a hull
+}
+
+bool Renderer::shadeEnvironment(const Ray& ray, miState* parent, miColor* result) {
+  if (environment_.empty()) return false;
+  miState state;
+  startState(state, miRAY_ENVIRONMENT, ray);
+  state.parent = parent;
+  if (parent) {
+    state.reflection_level = parent->reflection_level;
+    state.refraction_level = parent->refraction_level;
+  }
+  ++tCounters.shaderCalls;
+  return shaders_.run(environment_, result, &state);
+}
+
+bool Renderer::traceSecondary(void* resultOut, void* stateIn, int kind, const float* direction) {
+  auto* result = static_cast<miColor*>(resultOut);
+  auto* state = static_cast<miState*>(stateIn);
+  if (!scene_ || !options_) return false;
+  if (kind == miRAY_ENVIRONMENT) {
+    Ray ray;
+    ray.origin = Vec3{state->point.x, state->point.y, state->point.z};
+    ray.direction = unit(Vec3{direction[0], direction[1], direction[2]});
+    return shadeEnvironment(ray, state, result);
+  }
+  // The options' trace depths: reflections, refractions (transparency counts as refraction)
+  // and their sum. mi_trace_continue goes on with the same ray and counts nothing.
+  const bool continues = kind == plugins::kContinueRay;
+  int reflections = state->reflection_level + (kind == miRAY_REFLECT ? 1 : 0);
+  int refractions = state->refraction_level + (kind == miRAY_REFLECT || continues ? 0 : 1);
+  if (!continues && (!options_->trace || reflections > options_->reflection_depth ||
+                     refractions > options_->refraction_depth || reflections + refractions > options_->trace_depth))
+    return false;
+  ++tCounters.secondaryRays;
+  Vec3 point{state->point.x, state->point.y, state->point.z};
+  Vec3 dir = direction ? unit(Vec3{direction[0], direction[1], direction[2]}) : Vec3{state->dir.x, state->dir.y, state->dir.z};
+  Vec3 ng{state->normal_geom.x, state->normal_geom.y, state->normal_geom.z};
+  if (dot(ng, dir) < 0) ng = Vec3{-ng.x, -ng.y, -ng.z};  // leave on the side the ray goes to
+  float eps = surfaceOffset(point, state->dist);
+  Ray ray;
+  ray.origin = Vec3{point.x + ng.x * eps, point.y + ng.y * eps, point.z + ng.z * eps};
+  ray.direction = dir;
+  ray.tnear = 0;
+  ray.tfar = 1e30f;
+  // A continued ray keeps the type of the ray it continues.
+  int type = continues ? state->type : kind;
+  return trace(ray, state, type, result, state->raster_x, state->raster_y);
+}
+
+bool Renderer::traceEye(void* resultOut, void* stateIn, const float* origin, const float* direction) {
+  auto* state = static_cast<miState*>(stateIn);
+  if (!scene_) return false;
+  Ray ray;
+  ray.origin = Vec3{origin[0], origin[1], origin[2]};
+  ray.direction = unit(Vec3{direction[0], direction[1], direction[2]});
+  ray.tnear = camera_ ? camera_->clip.min : 0;
+  ray.tfar = camera_ ? camera_->clip.max : 1e30f;
+  return trace(ray, state, miRAY_EYE, static_cast<miColor*>(resultOut), state->raster_x, state->raster_y);
+}
+
+bool Renderer::traceProbe(void* stateIn, const float* direction, const float* origin) {
+  auto* state = static_cast<miState*>(stateIn);
+  if (!scene_ || !state) return false;
+  ++tCounters.secondaryRays;
+  Ray ray;
+  ray.origin = Vec3{origin[0], origin[1], origin[2]};
+  ray.direction = unit(Vec3{direction[0], direction[1], direction[2]});
+  ray.tnear = 0;
+  ray.tfar = 1e30f;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh = rayHitFor(ray);
+  rtcIntersect1(scene_->top(), &context, &rh);
+  for (int culled = 0; rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && culled < 64; ++culled) {
+    if (!culls(scene_->instances()[rh.hit.instID[0]], Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}, ray.direction)) break;
+    rh.ray.tnear = rh.ray.tfar * (1 + 1e-6f) + 1e-6f;
+    rh.ray.tfar = ray.tfar;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_->top(), &context, &rh);
+  }
+  // The hit goes into a state of this thread's that stays valid until its next probe.
+  thread_local miState probe;
+  startState(probe, miRAY_PROBE, ray);
+  probe.parent = state;
+  probe.raster_x = state->raster_x;
+  probe.raster_y = state->raster_y;
+  state->child = &probe;
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  const SceneInstance& si = scene_->instances()[rh.hit.instID[0]];
+  Vec3 geometric = normalToWorld(si.worldToLocal, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
+  if (dot(geometric, ray.direction) > 0) {
+    geometric = Vec3{-geometric.x, -geometric.y, -geometric.z};
+    probe.inv_normal = miTRUE;
+  }
+  probe.dist = rh.ray.tfar;
+  probe.point = mv(Vec3{ray.origin.x + ray.direction.x * rh.ray.tfar, ray.origin.y + ray.direction.y * rh.ray.tfar,
+                        ray.origin.z + ray.direction.z * rh.ray.tfar});
+  probe.normal_geom = probe.normal = mv(geometric);
+  probe.dot_nd = dot(geometric, ray.direction);
+  probe.bary[0] = 1 - rh.hit.u - rh.hit.v;
+  probe.bary[1] = rh.hit.u;
+  probe.bary[2] = rh.hit.v;
+  probe.instance = si.instance;
+  probe.material = si.mesh->materials[rh.hit.primID] ? si.mesh->materials[rh.hit.primID] : si.material;
+  return true;
+}
+
+}  // namespace sandray::render

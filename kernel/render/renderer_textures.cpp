@@ -1,0 +1,68 @@
+// Renderer, textures: image files through the texture cache, shader textures.
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "render/ray_math.h"
+#include "shader.h"
+
+namespace sandray::render {
+
+bool Renderer::lookupTexture(unsigned tag, void* stateIn, const float* coord, int channels, float* out) {
+  auto* state = static_cast<miState*>(stateIn);
+  const db::StoredElement* e = db_ ? db_->get(tag) : nullptr;
+  if (!e || e->element.kind != mi::ElementKind::Texture) return false;
+  if (!e->element.shaders.empty()) {
+    // A shader texture: its shader list, with state->tex at the lookup coordinate.
+    const plugins::BoundList* list;
+    {
+      std::lock_guard<std::mutex> guard(textureLock_);
+      auto it = textureShaders_.find(tag);
+      if (it == textureShaders_.end()) {
+        plugins::BoundList bound;
+        if (!shaders_.bindShared(e->element.shaders, bound)) bound.clear();
+        it = textureShaders_.emplace(tag, std::move(bound)).first;
+      }
+      list = &it->second;
+    }
+    if (list->empty() || !state) return false;
+    miState ts = *state;
+    ts.tex = miVector{coord[0], coord[1], coord[2]};
+    uint64_t result[8] = {};
+    bool ok = shaders_.run(*list, result, &ts);
+    const float* f = reinterpret_cast<const float*>(result);
+    for (int k = 0; k < channels; ++k) out[k] = f[k];
+    return ok;
+  }
+  std::string file = e->element.item;
+  if (!file.empty() && file[0] != '/' && e->element.location.known()) {
+    // Relative names: the working folder first, then the folder of the file that named it.
+    std::FILE* f = std::fopen(file.c_str(), "rb");
+    if (f) {
+      std::fclose(f);
+    } else {
+      const std::string& scene = FileNames::name(e->element.location.file);
+      size_t slash = scene.rfind('/');
+      if (slash != std::string::npos) file = scene.substr(0, slash + 1) + file;
+    }
+  }
+  bool filtered = false;
+  for (const mi::Statement& s : e->element.statements) filtered = filtered || s.keyword == "filter";
+  std::string error;
+  if (textures_.lookup(file, coord[0], coord[1], filtered, channels, out, error)) return true;
+  {
+    std::lock_guard<std::mutex> guard(textureLock_);
+    if (!textureFailed_[tag] && messages_) {
+      textureFailed_[tag] = true;
+      messages_->error(Module::Image, e->element.location,
+                       "texture \"" + e->element.name + "\": cannot read \"" + file + "\": " + error);
+    }
+  }
+  const float magenta[4] = {1, 0, 1, 1};  // visible, so that a missing texture is noticed
+  for (int k = 0; k < channels; ++k) out[k] = magenta[k < 4 ? k : 3];
+  return false;
+}
+
+}  // namespace sandray::render
