@@ -364,6 +364,69 @@ TEST(Renderer, ProbeAndContinueRays) {
   EXPECT_FLOAT_EQ(transparent.pixel(16, 16)[2], 1.0f);  // it did reach the plane (normal.z)
 }
 
+// Volumes. The camera's volume fogs eye rays by their length (rays to infinity: fully) and
+// the light by its distance; the result is the closed form lambert * (1 - dl/max) * (1 - de/max)
+// with black fog, once per light ray or (`shadow segments`) per shadow-ray segment.
+std::string foggyScene(const std::string& shadowMode, const std::string& fog) {
+  return "link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+         "options \"opt\" samples 0 0 shadow " + shadowMode + " end options\n"
+         "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 32 32 volume \"t_fog\" (" + fog + ") end camera\n"
+         "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -10 1 end instance\n"
+         "light \"l\" \"t_point_light\" (\"color\" 1 1 1, \"shadow\" on) origin 0 0 0 end light\n"
+         "instance \"l_i\" \"l\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -2 1 end instance\n"
+         "material \"m\" \"t_lambert\" (\"diffuse\" 1 1 1, \"lights\" [\"l_i\"]) end material\n"
+         "object \"plane\" group -3 -3 0 3 -3 0 3 3 0 -3 3 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+         "instance \"p\" \"plane\" material \"m\" end instance\n"
+         "instgroup \"root\" \"cam_i\" \"l_i\" \"p\" end instgroup\n"
+         "render \"root\" \"cam_i\" \"opt\"\n";
+}
+
+TEST(Renderer, CameraVolumeFogsEyeAndLightRays) {
+  for (const char* mode : {"on", "segments"}) {
+    RenderSession session;
+    session.run.text(foggyScene(mode, "\"fog\" 0 0 0, \"max\" 20"));
+    ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+    const std::vector<float>& im = session.renderer.image().pixels;
+    double worst = 0;
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 32; ++x) {
+        double wx = (x + 0.5 - 16) * 0.25, wy = (y + 0.5 - 16) * 0.25;
+        const float* p = &im[(size_t(y) * 32 + x) * 4];
+        if (std::fabs(wx) > 3 || std::fabs(wy) > 3) {
+          EXPECT_FLOAT_EQ(p[3], 1.0f);  // the sky, fully fogged
+          EXPECT_FLOAT_EQ(p[0], 0.0f);
+          continue;
+        }
+        double dl = std::sqrt(wx * wx + wy * wy + 4), cosTheta = 2 / dl;
+        double expected = cosTheta * (1 - dl / 20) * (1 - 10.0 / 20);
+        worst = std::max(worst, std::fabs(p[0] - expected) / expected);
+      }
+    EXPECT_LT(worst, 1e-4) << "shadow " << mode;
+  }
+}
+
+// A transparency ray into a material with a volume travels through that volume: red fog
+// over the 3 units from the glass to the plane.
+TEST(Renderer, MaterialVolumesFogRaysThatEnterThem) {
+  RenderSession session;
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" samples 0 0 end options\n"
+                   "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 8 8 end camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+                   "material \"white\" \"t_const\" (\"value\" 1 1 1 1) end material\n"
+                   "material \"glass\" \"t_continue\" (\"transparent\" on) volume \"t_fog\" (\"fog\" 1 0 0, \"max\" 10) end material\n"
+                   "object \"quad\" group -9 -9 0 9 -9 0 9 9 0 -9 9 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "instance \"plane\" \"quad\" material \"white\" end instance\n"
+                   "instance \"pane\" \"quad\" material \"glass\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -3 1 end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"plane\" \"pane\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  const float* p = &session.renderer.image().pixels[(4 * 8 + 4) * 4];
+  EXPECT_NEAR(p[0], 1.0f, 1e-5);
+  EXPECT_NEAR(p[1], 0.7f, 1e-5);
+  EXPECT_NEAR(p[2], 0.7f, 1e-5);
+}
+
 // A directional light travelling along (0, -1, -1): every lit point gets cos = 1/sqrt(2), and
 // the blocker at z = 1 casts its shadow one unit towards -y.
 TEST(Renderer, DirectionalLightIsUniformAndShadowsAlongItsDirection) {

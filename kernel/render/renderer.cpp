@@ -80,13 +80,14 @@ bool Renderer::sample(float x, float y, float rgba[4]) {
   miColor color{0, 0, 0, 0};
   bool answered;
   if (lens_.empty()) {
-    answered = trace(ray, nullptr, miRAY_EYE, &color, x, y);
+    answered = trace(ray, eyeRay(x, y), &color);
   } else {
     // Lens shaders see the eye ray and trace what they choose with mi_trace_eye.
     miState ls;
     startState(ls, miRAY_EYE, ray);
     ls.raster_x = x;
     ls.raster_y = y;
+    ls.volume = cameraVolume_;
     answered = shaders_.run(lens_, &color, &ls);
   }
   return answered && finiteSample(color, rgba);  // nothing: black, alpha 0
@@ -124,7 +125,7 @@ void Renderer::sampleMany(int count, const float* xy, float* rgba, uint8_t* answ
   tCounters.eyeRays += uint64_t(count);
   for (int k = 0; k < count; ++k) {
     miColor color{0, 0, 0, 0};
-    answered[k] = shadeHit(rays[k], hits[k], nullptr, miRAY_EYE, &color, xy[2 * k], xy[2 * k + 1]) &&
+    answered[k] = shadeHit(rays[k], hits[k], eyeRay(xy[2 * k], xy[2 * k + 1]), &color) &&
                   finiteSample(color, rgba + 4 * k);
   }
 }
@@ -152,6 +153,12 @@ void Renderer::bindShaders(const db::Database& db) {
     bindMaterial(si.material);
     for (db::Tag t : si.mesh->materials) bindMaterial(t);
   }
+  // Volume shaders: the material's `volume` list, met by rays that refract into it.
+  for (const auto& [tag, list] : materials_) {
+    const db::StoredElement* m = db.get(tag);
+    if (const mi::Statement* volume = m ? find(m->element, "volume") : nullptr)
+      if (miTag v = bindVolume(volume->shaders)) materialVolumes_[tag] = v;
+  }
   // Shadow shaders: the material's `shadow` list (an `opaque` material has none that counts).
   hasShadowShaders_ = false;
   for (const auto& [tag, list] : materials_) {
@@ -173,6 +180,13 @@ void Renderer::bindShaders(const db::Database& db) {
   }
 }
 
+miTag Renderer::bindVolume(const mi::ShaderList& shaders) {
+  plugins::BoundList bound;
+  if (shaders.empty() || !shaders_.bind(shaders, bound)) return 0;
+  volumes_.push_back(std::move(bound));
+  return kVolumeTagBase + static_cast<miTag>(volumes_.size() - 1);
+}
+
 const plugins::BoundList* Renderer::materialShaders(db::Tag material) const {
   auto it = materials_.find(material);
   return it == materials_.end() || it->second.empty() ? nullptr : &it->second;
@@ -185,6 +199,9 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   materials_.clear();
   lightShaders_.clear();
   shadowShaders_.clear();
+  volumes_.clear();
+  materialVolumes_.clear();
+  cameraVolume_ = 0;
   auto* cam = static_cast<miCamera*>(shaders_.views().camera(cameraInstance.tag));
   auto* opt = static_cast<miOptions*>(shaders_.views().options(options.tag));
   if (!cam || !opt) {
@@ -253,6 +270,7 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
       if (!shaders_.bind(env->shaders, environment_)) environment_.clear();
     if (const mi::Statement* lens = find(cameraElement->element, "lens"))
       if (!shaders_.bind(lens->shaders, lens_)) lens_.clear();
+    if (const mi::Statement* volume = find(cameraElement->element, "volume")) cameraVolume_ = bindVolume(volume->shaders);
   }
   ServicesDuringRender services(shaders_, this);
   stats_.triangles = scene_->triangles();

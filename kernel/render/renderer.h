@@ -81,11 +81,23 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   void batchDone() override;  // adds this thread's ray counts to the statistics
   // Traces a ray and shades what it hits (or the environment). `parent` is the state of
   // the shader that spawned it (null for eye rays).
-  bool trace(const Ray& ray, miState* parent, int kind, miColor* result, float rasterX, float rasterY);
-  // Shades what `rh` (intersected along `ray`) hit, after face culling, or the environment.
-  bool shadeHit(const Ray& ray, RTCRayHit& rh, miState* parent, int kind, miColor* result, float rasterX,
-                float rasterY);
-  bool shadeEnvironment(const Ray& ray, miState* parent, miColor* result);
+  // Where a traced ray comes from: the state that spawned it (null for eye rays), its type,
+  // its raster position and the volume it travels through (a volume tag, or 0).
+  struct RaySource {
+    miState* parent = nullptr;
+    int kind = miRAY_EYE;
+    float rasterX = 0, rasterY = 0;
+    miTag volume = 0;
+  };
+  RaySource eyeRay(float x, float y) const { return RaySource{nullptr, miRAY_EYE, x, y, cameraVolume_}; }
+  bool trace(const Ray& ray, const RaySource& from, miColor* result);
+  // Shades what `rh` (intersected along `ray`) hit, after face culling, or the environment;
+  // then the volume the ray came through.
+  bool shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, miColor* result);
+  bool shadeEnvironment(const Ray& ray, const RaySource& from, miColor* result);
+  // Runs the volume shader list of `volume` on `result`: its return value replaces the shader's.
+  bool runVolume(miTag volume, miColor* result, miState* state);
+  miTag bindVolume(const mi::ShaderList& shaders);  // 0 when there is nothing to bind
   // A zeroed state of this render (camera, options) for a ray of `kind`.
   void startState(miState& state, int kind, const Ray& ray) const;
   // Whether `face front|back` hides a hit with this object-space normal from a ray along `direction`.
@@ -110,6 +122,12 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   miOptions* options_ = nullptr;
   plugins::BoundList environment_;
   plugins::BoundList lens_;  // the camera's lens shaders: eye rays go through them
+  // Volume shader lists (the camera's and the materials' `volume`). Shaders see them in
+  // state->volume as kVolumeTagBase + index, above any database tag.
+  static constexpr miTag kVolumeTagBase = 0xF0000000u;
+  std::vector<plugins::BoundList> volumes_;
+  std::map<db::Tag, miTag> materialVolumes_;
+  miTag cameraVolume_ = 0;
   const CameraModel* eyeCamera_ = nullptr;  // during the pixel loop
   ImageBuffer image_;
   RenderStatistics stats_;

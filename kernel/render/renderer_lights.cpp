@@ -102,6 +102,13 @@ bool Renderer::sampleLight(void* resultOut, void* directionOut, float* dotNl, vo
     *result = miColor{0, 0, 0, 0};
     return false;
   }
+  // The light crossed the surface's volume on its way: once for the whole distance, unless
+  // `shadow segments` has the shadow ray call it for each segment instead.
+  ls.volume = surface->volume;
+  if (ls.volume && options_ && options_->shadow != 's' && !runVolume(ls.volume, result, &ls)) {
+    *result = miColor{0, 0, 0, 0};
+    return false;
+  }
   return true;
 }
 
@@ -131,7 +138,20 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
   ray.tfar = ls->dist > 0 ? static_cast<float>(ls->dist) * (1 - 1e-5f) - eps : 1e30f;
   if (ray.tfar <= 0) return true;  // the light is closer than the offset: nothing fits between
   ray.mask = 0xffffffffu;
-  if (!hasShadowShaders_ && !culling_) {
+  // `shadow segments`: the surface's volume filters each stretch of the shadow ray.
+  const miTag segmentVolume = options_ && options_->shadow == 's' ? surface->volume : 0;
+  auto throughVolume = [&](const Vec3& from, float length) {
+    if (!segmentVolume) return true;
+    miState vs = *ls;
+    vs.parent = ls;
+    vs.type = miRAY_SHADOW;
+    vs.org = mv(from);
+    vs.point = mv(Vec3{from.x + toLight.x * length, from.y + toLight.y * length, from.z + toLight.z * length});
+    vs.dist = length;
+    vs.volume = segmentVolume;
+    return runVolume(segmentVolume, result, &vs);
+  };
+  if (!hasShadowShaders_ && !culling_ && !segmentVolume) {
     rtcOccluded1(scene_->top(), &context, &ray);
     if (ray.tfar < 0) {  // Embree sets tfar to -inf when something is in the way
       *result = miColor{0, 0, 0, 0};
@@ -153,8 +173,16 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene_->top(), &context, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return true;
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+      if (throughVolume(origin, remaining)) return true;
+      *result = miColor{0, 0, 0, 0};
+      return false;
+    }
     const SceneInstance& si = scene_->instances()[rh.hit.instID[0]];
+    if (!throughVolume(origin, rh.ray.tfar)) {
+      *result = miColor{0, 0, 0, 0};
+      return false;
+    }
     float advance = rh.ray.tfar + eps;
     auto moveOn = [&] {
       origin = Vec3{origin.x + toLight.x * advance, origin.y + toLight.y * advance, origin.z + toLight.z * advance};

@@ -28,21 +28,30 @@ bool Renderer::culls(const SceneInstance& instance, const Vec3& objectNormal, co
   return (face == 'f' && back) || (face == 'b' && !back);
 }
 
-bool Renderer::trace(const Ray& ray, miState* parent, int kind, miColor* result, float rasterX, float rasterY) {
+bool Renderer::trace(const Ray& ray, const RaySource& from, miColor* result) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh = rayHitFor(ray);
   rtcIntersect1(scene_->top(), &context, &rh);
-  return shadeHit(ray, rh, parent, kind, result, rasterX, rasterY);
+  return shadeHit(ray, rh, from, result);
 }
 
-bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, miState* parent, int kind, miColor* result, float rasterX,
-                        float rasterY) {
+bool Renderer::runVolume(miTag volume, miColor* result, miState* state) {
+  if (volume < kVolumeTagBase || volume - kVolumeTagBase >= volumes_.size()) return true;
+  const plugins::BoundList& list = volumes_[volume - kVolumeTagBase];
+  if (list.empty()) return true;
+  ++tCounters.shaderCalls;
+  return shaders_.run(list, result, state);
+}
+
+bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, miColor* result) {
+  miState* parent = from.parent;
+  const int kind = from.kind;
   // `face front` or `face back` (options, or the instance's own) skips hits on the other side.
   const SceneInstance* hitInstance = nullptr;
   Vec3 geometric;
   for (int culled = 0;; ++culled) {
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return shadeEnvironment(ray, parent, result);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return shadeEnvironment(ray, from, result);
     hitInstance = &scene_->instances()[rh.hit.instID[0]];
     // Embree's geometric normal, cross(v1 - v0, v2 - v0), is in the object's space.
     Vec3 objectNormal{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
@@ -77,8 +86,8 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, miState* parent, int kind
   }
   miState state;
   startState(state, kind, ray);
-  state.raster_x = parent ? parent->raster_x : rasterX;
-  state.raster_y = parent ? parent->raster_y : rasterY;
+  state.raster_x = parent ? parent->raster_x : from.rasterX;
+  state.raster_y = parent ? parent->raster_y : from.rasterY;
   state.parent = parent;
   if (parent) {
     parent->child = &state;
@@ -112,37 +121,60 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, miState* parent, int kind
   }
   db::Tag material = mesh.materials[prim] ? mesh.materials[prim] : si.material;
   state.material = material;
+  // The ray came through `volume`; a refraction or transparency ray from here goes into the
+  // material's own volume unless the material shader says otherwise.
+  state.volume = from.volume;
+  if (auto v = materialVolumes_.find(material); v != materialVolumes_.end()) state.refraction_volume = v->second;
   bool shaded = false;
   if (const plugins::BoundList* shaders = material ? materialShaders(material) : nullptr) {
     ++tCounters.shaderCalls;
     shaded = shaders_.run(*shaders, result, &state);
   }
+  // The volume the material shader left in the state has the last word, as in mental ray.
+  if (state.volume) shaded = runVolume(state.volume, result, &state);
   if (parent) parent->child = nullptr;
   return shaded;  // no material: nothing to shade, as a hull
 }
 
-bool Renderer::shadeEnvironment(const Ray& ray, miState* parent, miColor* result) {
-  if (environment_.empty()) return false;
+bool Renderer::shadeEnvironment(const Ray& ray, const RaySource& from, miColor* result) {
+  if (environment_.empty() && !from.volume) return false;
   miState state;
   startState(state, miRAY_ENVIRONMENT, ray);
-  state.parent = parent;
-  if (parent) {
-    state.reflection_level = parent->reflection_level;
-    state.refraction_level = parent->refraction_level;
+  state.parent = from.parent;
+  state.raster_x = from.parent ? from.parent->raster_x : from.rasterX;
+  state.raster_y = from.parent ? from.parent->raster_y : from.rasterY;
+  if (from.parent) {
+    state.reflection_level = from.parent->reflection_level;
+    state.refraction_level = from.parent->refraction_level;
   }
-  ++tCounters.shaderCalls;
-  return shaders_.run(environment_, result, &state);
+  bool shaded = false;
+  if (!environment_.empty()) {
+    ++tCounters.shaderCalls;
+    shaded = shaders_.run(environment_, result, &state);
+  }
+  // A ray to infinity has dist 0; a volume it passes through still colours it.
+  state.volume = from.volume;
+  if (state.volume) shaded = runVolume(state.volume, result, &state);
+  return shaded;
 }
 
 bool Renderer::traceSecondary(void* resultOut, void* stateIn, int kind, const float* direction) {
   auto* result = static_cast<miColor*>(resultOut);
   auto* state = static_cast<miState*>(stateIn);
   if (!scene_ || !options_) return false;
+  // Reflected and environment rays stay in the volume the ray came through; refracted and
+  // transparency rays go into the refraction volume when the hit has one.
+  RaySource from;
+  from.parent = state;
+  from.rasterX = state->raster_x;
+  from.rasterY = state->raster_y;
+  from.volume = (kind == miRAY_REFRACT || kind == miRAY_TRANSPARENT) && state->refraction_volume ? state->refraction_volume
+                                                                                                  : state->volume;
   if (kind == miRAY_ENVIRONMENT) {
     Ray ray;
     ray.origin = Vec3{state->point.x, state->point.y, state->point.z};
     ray.direction = unit(Vec3{direction[0], direction[1], direction[2]});
-    return shadeEnvironment(ray, state, result);
+    return shadeEnvironment(ray, from, result);
   }
   // The options' trace depths: reflections, refractions (transparency counts as refraction)
   // and their sum. mi_trace_continue goes on with the same ray and counts nothing.
@@ -164,8 +196,8 @@ bool Renderer::traceSecondary(void* resultOut, void* stateIn, int kind, const fl
   ray.tnear = 0;
   ray.tfar = 1e30f;
   // A continued ray keeps the type of the ray it continues.
-  int type = continues ? state->type : kind;
-  return trace(ray, state, type, result, state->raster_x, state->raster_y);
+  from.kind = continues ? state->type : kind;
+  return trace(ray, from, result);
 }
 
 bool Renderer::traceEye(void* resultOut, void* stateIn, const float* origin, const float* direction) {
@@ -176,7 +208,12 @@ bool Renderer::traceEye(void* resultOut, void* stateIn, const float* origin, con
   ray.direction = unit(Vec3{direction[0], direction[1], direction[2]});
   ray.tnear = camera_ ? camera_->clip.min : 0;
   ray.tfar = camera_ ? camera_->clip.max : 1e30f;
-  return trace(ray, state, miRAY_EYE, static_cast<miColor*>(resultOut), state->raster_x, state->raster_y);
+  RaySource from;
+  from.parent = state;
+  from.rasterX = state->raster_x;
+  from.rasterY = state->raster_y;
+  from.volume = cameraVolume_;
+  return trace(ray, from, static_cast<miColor*>(resultOut));
 }
 
 bool Renderer::traceProbe(void* stateIn, const float* direction, const float* origin) {

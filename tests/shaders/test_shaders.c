@@ -368,3 +368,19 @@ DLLEXPORT int t_continue_version(void) { return 1; }
 DLLEXPORT miBoolean t_continue(miColor* result, miState* state, struct t_continue_params* p) {
   return *mi_eval_boolean(&p->transparent) ? mi_trace_transparent(result, state) : mi_trace_continue(result, state);
 }
+
+/* t_fog: a volume that fades what it sees to `fog` over `max` units (opaque for rays to
+   infinity, whose dist is 0); on light and shadow rays it dims the light the same way */
+struct t_fog_params { miColor fog; miScalar max; };
+DLLEXPORT int t_fog_version(void) { return 1; }
+DLLEXPORT miBoolean t_fog(miColor* result, miState* state, struct t_fog_params* p) {
+  const miColor* fog = mi_eval_color(&p->fog);
+  miScalar max = *mi_eval_scalar(&p->max);
+  miScalar f = state->dist <= 0 || max <= 0 ? 1.0f : (miScalar)(state->dist / max);
+  if (f > 1) f = 1;
+  result->r = result->r * (1 - f) + fog->r * f;
+  result->g = result->g * (1 - f) + fog->g * f;
+  result->b = result->b * (1 - f) + fog->b * f;
+  result->a = result->a * (1 - f) + f;
+  return miTRUE;
+}
