@@ -80,6 +80,13 @@ void fillOptions(const mi::Element& e, db::Tag tag, miOptions& o) {
   o.shutter_delay = shutter && shutter->args.size() > 1 ? number(shutter, 0, 0.0f) : 0.0f;
   o.task_size = integer(find(e, "task size"), 0, 0);
   o.gamma = number(find(e, "gamma"), 0, 1.0f);
+  // Output: premultiplied by default, colour clipping rgb (0), alpha (1) or raw (2).
+  o.nopremult = letter(find(e, "premultiply"), 1) == 0 ? miTRUE : miFALSE;
+  o.dither = letter(find(e, "dither"), 0) == 1 ? miTRUE : miFALSE;
+  o.desaturate = letter(find(e, "desaturate"), 0) == 1 ? miTRUE : miFALSE;
+  const mi::Statement* clip = find(e, "colorclip");
+  char c = letter(clip, 'r');
+  o.colorclip = c == 'a' ? 1 : c == 'r' && clip && clip->args[0].text == "raw" ? 2 : 0;
   o.luminance_weight = miColor{0.299f, 0.587f, 0.114f, 0.0f};
   o.render_space = 'o';
   for (const char* s : {"camera space", "mixed space", "world space"})

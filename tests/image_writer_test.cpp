@@ -79,6 +79,32 @@ TEST(ImageWriter, EightBitPngQuantizesClipsAndAppliesGamma) {
   std::remove(s.path.c_str());
 }
 
+// `desaturate`: an over-bright colour keeps its luminance ratio to white and its hue
+// direction: c' = L + t (c - L) with its brightest channel at 1 (checked on one pixel by
+// the closed form); without it each channel is clipped on its own.
+TEST(ImageWriter, DesaturateWhitensInsteadOfClipping) {
+  ImageBuffer b;
+  b.width = b.height = 1;
+  b.pixels = {2.0f, 0.5f, 0.25f, 1};
+  OutputSettings s;
+  s.dataType = "rgb_16";
+  s.path = temporaryPath("d.tif");
+  s.desaturate = true;
+  std::string error;
+  ASSERT_TRUE(writeImage(b, s, error)) << error;
+  int w, h, c;
+  std::vector<float> px = readBack(s.path, w, h, c);
+  const float L = 0.299f * 2 + 0.587f * 0.5f + 0.114f * 0.25f, t = (1 - L) / (2 - L);
+  EXPECT_NEAR(px[0], 1.0f, 1.0 / 65535);
+  EXPECT_NEAR(px[1], L + t * (0.5f - L), 1.0 / 65535);
+  EXPECT_NEAR(px[2], L + t * (0.25f - L), 1.0 / 65535);
+  s.desaturate = false;
+  ASSERT_TRUE(writeImage(b, s, error)) << error;
+  px = readBack(s.path, w, h, c);
+  EXPECT_NEAR(px[1], 0.5f, 1.0 / 65535);
+  std::remove(s.path.c_str());
+}
+
 TEST(ImageWriter, ErrorsLeaveNoFile) {
   OutputSettings s;
   s.path = temporaryPath("c.xyz");

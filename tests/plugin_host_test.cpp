@@ -366,6 +366,50 @@ TEST(PluginHost, CppInterfaceGivesStringOptionsAndIteratesLights) {
   EXPECT_FLOAT_EQ(c.b, 0.0f);   // no samples until the renderer provides mi_sample_light
 }
 
+// What shaders see in state->options and in the miLight view of a light element.
+TEST(PluginHost, OptionsAndLightViewsCarryTheStatements) {
+  SceneRun r(withLibraryPath());
+  r.text(preamble() +
+         "options \"plain\" end options\n"
+         "options \"opt\" samples -1 2 contrast 0.2 0.3 0.4 0.5 premultiply off dither on desaturate on colorclip raw\n"
+         "  shadow segments face front jitter 0.5 end options\n"
+         "light \"spot\" origin 1 2 3 direction 0 0 -2 spread 0.8 energy 1 2 3 exponent 1.5 rectangle 1 0 0 0 1 0 4 5 end light\n");
+  auto& views = r.session->shaders().views();
+  const auto* plain = static_cast<const miOptions*>(views.options(r.db().find("plain")->tag));
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain->min_samples, -2);
+  EXPECT_EQ(plain->max_samples, 0);
+  EXPECT_FALSE(plain->nopremult);
+  EXPECT_FALSE(plain->dither);
+  EXPECT_FALSE(plain->desaturate);
+  EXPECT_EQ(plain->colorclip, 0);
+  EXPECT_EQ(plain->shadow, 1);
+  const auto* o = static_cast<const miOptions*>(views.options(r.db().find("opt")->tag));
+  ASSERT_TRUE(o);
+  EXPECT_EQ(o->min_samples, -1);
+  EXPECT_EQ(o->max_samples, 2);
+  EXPECT_FLOAT_EQ(o->contrast.a, 0.5f);
+  EXPECT_TRUE(o->nopremult);
+  EXPECT_TRUE(o->dither);
+  EXPECT_TRUE(o->desaturate);
+  EXPECT_EQ(o->colorclip, 2);
+  EXPECT_EQ(o->shadow, 's');
+  EXPECT_EQ(o->face, 'f');
+  EXPECT_FLOAT_EQ(o->jitter, 0.5f);
+  const auto* l = static_cast<const miLight*>(views.light(r.db().find("spot")->tag));
+  ASSERT_TRUE(l);
+  EXPECT_EQ(l->type, miLIGHT_SPOT);
+  EXPECT_EQ(l->area, miLIGHT_RECTANGLE);
+  EXPECT_FLOAT_EQ(l->origin.z, 3.0f);
+  EXPECT_FLOAT_EQ(l->direction.z, -1.0f);  // normalized
+  EXPECT_FLOAT_EQ(l->spread, 0.8f);
+  EXPECT_FLOAT_EQ(l->energy.g, 2.0f);
+  EXPECT_FLOAT_EQ(l->exponent, 1.5f);
+  EXPECT_FLOAT_EQ(l->primitive.rectangle.edge_v.y, 1.0f);
+  EXPECT_EQ(l->samples_u, 4);
+  EXPECT_EQ(l->samples_v, 5);
+}
+
 TEST(PluginHost, RenderTimeServicesOutsideARenderSaySo) {
   SceneRun r(withLibraryPath());
   r.text(preamble() + "shader \"t\" \"t_tracer\" ()\n");

@@ -713,6 +713,13 @@ TEST(Renderer, ImageTexturesAreLookedUpAtTheTextureCoordinates) {
       << run.errors()[0];
   EXPECT_FLOAT_EQ(renderer.image().pixels[0], 1.0f);  // magenta
   EXPECT_FLOAT_EQ(renderer.image().pixels[1], 0.0f);
+  // A new image in the same file is read again once the texture is touched.
+  for (size_t i = 0; i < 16; ++i) texels.pixels[i] = i % 4 == 3 ? 1.0f : 0.5f;
+  ASSERT_TRUE(render::writeImage(texels, out, error)) << error;
+  run.text("incremental instance \"q\" \"quad\" material \"m\" end instance\ntouch \"tex\"\n"
+           "render \"root\" \"cam_i\" \"opt\"\n", "touched.mi");
+  EXPECT_NEAR(renderer.image().pixels[0], 0.5f, 1e-6);
+  EXPECT_NEAR(renderer.image().pixels[5], 0.5f, 1e-6);
   std::remove(file.c_str());
 }
 

@@ -33,6 +33,21 @@ std::string extensionOf(const std::string& path) {
   return path.substr(dot + 1);
 }
 
+
+// Moves a colour whose channels exceed 1 towards its own luminance until the brightest
+// channel is 1: the hue is kept and the colour whitens, where per-channel clipping would
+// shift the hue. A luminance of 1 or more is white.
+void desaturate(float c[4]) {
+  float top = std::max({c[0], c[1], c[2]});
+  if (top <= 1) return;
+  float luminance = 0.299f * c[0] + 0.587f * c[1] + 0.114f * c[2];
+  if (luminance >= 1) {
+    c[0] = c[1] = c[2] = 1;
+    return;
+  }
+  float t = (1 - luminance) / (top - luminance);
+  for (int k = 0; k < 3; ++k) c[k] = luminance + t * (c[k] - luminance);
+}
 }  // namespace
 
 std::string formatForFileType(const std::string& fileType) {
@@ -90,6 +105,7 @@ bool writeImage(const ImageBuffer& image, const OutputSettings& settings, std::s
         // colorclip names what is kept when premultiplied color exceeds alpha: `rgb`
         // raises alpha to the color, `alpha` lowers the color to alpha, `raw` only clamps.
         using CC = OutputSettings::ColorClip;
+        if (settings.desaturate) desaturate(c);
         for (float& v : c) v = std::min(1.0f, std::max(0.0f, v));
         if (settings.colorClip == CC::Rgb && settings.premultiply)
           for (int k = 0; k < 3; ++k) c[3] = std::max(c[3], c[k]);

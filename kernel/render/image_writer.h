@@ -1,6 +1,6 @@
 // Writes rendered images through OpenImageIO: mental ray's output data types
 // (rgb, rgba, rgb_16, rgba_16, rgb_h, rgba_h, rgb_fp, rgba_fp, z) and file types,
-// the options premultiply, gamma, colorclip and dither. An image goes to a
+// the options premultiply, gamma, colorclip, desaturate and dither. An image goes to a
 // temporary file beside the target and is renamed into place, so a reader never
 // sees half a file. OpenImageIO is used here only (it is slow to compile and load).
 #pragma once
@@ -27,6 +27,7 @@ struct OutputSettings {
   float gamma = 1;                // options `gamma`: applied to integer formats
   enum class ColorClip { Rgb, Alpha, Raw } colorClip = ColorClip::Rgb;
   bool dither = false;            // options `dither`: for 8-bit formats
+  bool desaturate = false;        // options `desaturate`: over-bright colours go towards white, not clipped per channel
 };
 
 // Returns false with `error` set; nothing is left at `path` on failure.

@@ -48,6 +48,7 @@ std::vector<Output> outputsOf(const mi::Element& camera, const miOptions* option
       o.settings.premultiply = !options->nopremult;
       o.settings.gamma = options->gamma > 0 ? options->gamma : 1;
       o.settings.dither = options->dither != 0;
+      o.settings.desaturate = options->desaturate != 0;
       o.settings.colorClip = options->colorclip == 1 ? OutputSettings::ColorClip::Alpha
                              : options->colorclip == 2 ? OutputSettings::ColorClip::Raw
                                                        : OutputSettings::ColorClip::Rgb;
@@ -260,6 +261,7 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   messages_ = &messages;
   textureShaders_.clear();
   textureFailed_.clear();
+  resolveTextureFiles(db);
   cameraInstance_ = cameraInstance.tag;
   camera_ = cam;
   options_ = opt;

@@ -139,6 +139,15 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   std::mutex textureLock_;  // shader textures bound on first use, missing files reported once
   std::map<db::Tag, plugins::BoundList> textureShaders_;
   std::map<db::Tag, bool> textureFailed_;
+  // Image textures: their files resolved once per render (read-only while it runs), and the
+  // version each had at the last render, to notice `touch` and incremental changes.
+  struct TextureFile {
+    std::string path;
+    bool filtered = false;
+  };
+  std::map<db::Tag, TextureFile> textureFiles_;
+  std::map<db::Tag, uint64_t> textureVersions_;
+  void resolveTextureFiles(const db::Database& db);
   miOptions optionsCopy_{};  // the options with the overrides applied
   std::mutex statsLock_;  // render threads add their ray counts to stats_ after each row
 };

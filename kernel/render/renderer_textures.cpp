@@ -1,14 +1,41 @@
-// Renderer, textures: image files through the texture cache, shader textures.
+// Renderer, textures: image files through the texture cache (read again when touched),
+// shader textures.
 #include "render/renderer.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "render/ray_math.h"
 #include "shader.h"
 
 namespace sandray::render {
+
+void Renderer::resolveTextureFiles(const db::Database& db) {
+  textureFiles_.clear();
+  db.forEach([&](const db::StoredElement& e) {
+    if (e.element.kind != mi::ElementKind::Texture || !e.element.shaders.empty()) return;
+    TextureFile t;
+    t.path = e.element.item;
+    if (!t.path.empty() && t.path[0] != '/' && e.element.location.known()) {
+      // Relative names: the working folder first, then the folder of the file that named it.
+      if (std::FILE* f = std::fopen(t.path.c_str(), "rb")) {
+        std::fclose(f);
+      } else {
+        const std::string& scene = FileNames::name(e.element.location.file);
+        size_t slash = scene.rfind('/');
+        if (slash != std::string::npos) t.path = scene.substr(0, slash + 1) + t.path;
+      }
+    }
+    for (const mi::Statement& s : e.element.statements) t.filtered = t.filtered || s.keyword == "filter";
+    // A texture changed or touched since the last render is read from its file again.
+    auto seen = textureVersions_.find(e.tag);
+    if (seen != textureVersions_.end() && seen->second != e.version) textures_.reload(t.path);
+    textureVersions_[e.tag] = e.version;
+    textureFiles_.emplace(e.tag, std::move(t));
+  });
+}
 
 bool Renderer::lookupTexture(unsigned tag, void* stateIn, const float* coord, int channels, float* out) {
   auto* state = static_cast<miState*>(stateIn);
@@ -36,20 +63,10 @@ bool Renderer::lookupTexture(unsigned tag, void* stateIn, const float* coord, in
     for (int k = 0; k < channels; ++k) out[k] = f[k];
     return ok;
   }
-  std::string file = e->element.item;
-  if (!file.empty() && file[0] != '/' && e->element.location.known()) {
-    // Relative names: the working folder first, then the folder of the file that named it.
-    std::FILE* f = std::fopen(file.c_str(), "rb");
-    if (f) {
-      std::fclose(f);
-    } else {
-      const std::string& scene = FileNames::name(e->element.location.file);
-      size_t slash = scene.rfind('/');
-      if (slash != std::string::npos) file = scene.substr(0, slash + 1) + file;
-    }
-  }
-  bool filtered = false;
-  for (const mi::Statement& s : e->element.statements) filtered = filtered || s.keyword == "filter";
+  auto known = textureFiles_.find(tag);
+  if (known == textureFiles_.end()) return false;
+  const std::string& file = known->second.path;
+  const bool filtered = known->second.filtered;
   std::string error;
   if (textures_.lookup(file, coord[0], coord[1], filtered, channels, out, error)) return true;
   {

@@ -39,4 +39,6 @@ bool TextureCache::lookup(const std::string& file, float s, float t, bool filter
   return ok;
 }
 
+void TextureCache::reload(const std::string& file) { system_->get()->invalidate(OIIO::ustring(file), /*force=*/true); }
+
 }  // namespace sandray::render

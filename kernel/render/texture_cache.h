@@ -15,6 +15,8 @@ class TextureCache {
   // `filtered` uses the MIP levels (the texture element's `filter`), else bilinear on the
   // full image. False with `error` set when the file cannot be read.
   bool lookup(const std::string& file, float s, float t, bool filtered, int channels, float* out, std::string& error);
+  // Forgets what was read from `file`: the next lookup reads it again (a touched texture).
+  void reload(const std::string& file);
 
  private:
   struct System;
