@@ -42,6 +42,12 @@ TEST(CommandLine, RenderOverrides) {
   EXPECT_EQ(cl.outputPath, "x.exr");
   EXPECT_EQ(cl.threads, 2);
   ASSERT_EQ(cl.files.size(), 1u);
+  // The numbers end where their count does: what follows is a scene file.
+  CommandLine last;
+  ASSERT_TRUE(parse({"-samples", "-1", "2", "a.mi", "-resolution", "8", "6", "b.mi"}, last, problem)) << problem;
+  EXPECT_EQ(last.samples, (std::vector<int>{-1, 2}));
+  EXPECT_EQ(last.resolution, (std::vector<int>{8, 6}));
+  EXPECT_EQ(last.files, (std::vector<std::string>{"a.mi", "b.mi"}));
   CommandLine bad;
   EXPECT_FALSE(parse({"-trace_depth", "1", "2"}, bad, problem));
   EXPECT_EQ(problem, "-trace_depth takes three depths: reflection, refraction and their sum");

@@ -24,6 +24,18 @@ bool parseVerbosity(const std::string& v, int& level) {
   return false;
 }
 
+// A list of numbers that takes at most `count` tokens, so that a scene file after
+// `-samples 0 2` stays a scene file (plain multitoken values swallow it).
+class UpTo final : public po::typed_value<std::vector<int>> {
+ public:
+  UpTo(std::vector<int>* store, unsigned count) : po::typed_value<std::vector<int>>(store), count_(count) {}
+  unsigned min_tokens() const override { return 1; }
+  unsigned max_tokens() const override { return count_; }
+
+ private:
+  unsigned count_;
+};
+
 }  // namespace
 
 bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::string& problem) {
@@ -41,9 +53,9 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
       ("L", po::value<std::vector<std::string>>(&out.libraryPaths)->composing(), "add a folder where `link` looks for shader libraries")
       ("library_path", po::value<std::vector<std::string>>(&libraryLong)->composing(), "same as -L")
       ("echo", po::value<std::string>(&out.echoFile), "write the scene back as canonical .mi to this file (- for stdout)")
-      ("resolution", po::value<std::vector<int>>(&out.resolution)->multitoken(), "image width and height, over the camera's")
-      ("samples", po::value<std::vector<int>>(&out.samples)->multitoken(), "minimum and maximum sampling level, over the options'")
-      ("trace_depth", po::value<std::vector<int>>(&out.traceDepth)->multitoken(), "reflection, refraction and sum trace depth")
+      ("resolution", new UpTo(&out.resolution, 2), "image width and height, over the camera's")
+      ("samples", new UpTo(&out.samples, 2), "minimum and maximum sampling level, over the options'")
+      ("trace_depth", new UpTo(&out.traceDepth, 3), "reflection, refraction and sum trace depth")
       ("file_name", po::value<std::string>(&out.outputPath), "write the image here instead of the camera's outputs")
       ("o", po::value<std::string>(&out.outputPath), "same as -file_name")
       ("file_type", po::value<std::string>(&out.outputType), "the image file type for -file_name (exr, tif, png, ...)")

@@ -284,8 +284,8 @@ DLLEXPORT miBoolean t_tex(miColor* result, miState* state, struct t_tex_params* 
 }
 
 /* t_area_light: a uniformly emitting area light of radiance L: L cos(at the light) area / r^2 per
- * sample, so that averaging over the samples estimates the irradiance integral */
-struct t_area_light_params { miColor radiance; miVector normal; miScalar area; };
+ * sample, so that averaging over the samples estimates the irradiance integral; shadows optional */
+struct t_area_light_params { miColor radiance; miVector normal; miScalar area; miBoolean shadow; };
 DLLEXPORT int t_area_light_version(void) { return 1; }
 DLLEXPORT miBoolean t_area_light(miColor* result, miState* state, struct t_area_light_params* p) {
   const miColor* L = mi_eval_color(&p->radiance);
@@ -296,6 +296,7 @@ DLLEXPORT miBoolean t_area_light(miColor* result, miState* state, struct t_area_
   result->r = L->r * w;
   result->g = L->g * w;
   result->b = L->b * w;
+  if (w > 0 && *mi_eval_boolean(&p->shadow)) return mi_trace_shadow(result, state);
   return w > 0;
 }
 
@@ -382,5 +383,19 @@ DLLEXPORT miBoolean t_fog(miColor* result, miState* state, struct t_fog_params* 
   result->g = result->g * (1 - f) + fog->g * f;
   result->b = result->b * (1 - f) + fog->b * f;
   result->a = result->a * (1 - f) + f;
+  return miTRUE;
+}
+
+/* t_sky: an environment from `horizon` (dir.y <= 0) to `zenith` (dir.y = 1) */
+struct t_sky_params { miColor horizon, zenith; };
+DLLEXPORT int t_sky_version(void) { return 1; }
+DLLEXPORT miBoolean t_sky(miColor* result, miState* state, struct t_sky_params* p) {
+  const miColor* h = mi_eval_color(&p->horizon);
+  const miColor* z = mi_eval_color(&p->zenith);
+  miScalar t = state->dir.y > 0 ? state->dir.y : 0;
+  result->r = h->r + t * (z->r - h->r);
+  result->g = h->g + t * (z->g - h->g);
+  result->b = h->b + t * (z->b - h->b);
+  result->a = 1;
   return miTRUE;
 }
