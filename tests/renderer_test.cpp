@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -626,48 +627,76 @@ TEST(Renderer, LensShadersTraceTheEyeRays) {
   }
 }
 
-// A 2x2 rectangle area light of radiance 1, 2 above a Lambert plane (diffuse 1), against
-// Lambert's formula for the irradiance from a polygon: E = L/2 * |sum_i angle(r_i, r_i+1) n.(r_i x r_i+1)/|r_i x r_i+1||.
-TEST(Renderer, RectangleAreaLightMatchesLambertsPolygonFormula) {
+// Lambert's formula for the irradiance at (px, py, 0) (normal +z) from a polygon of
+// radiance 1: E = 1/2 |sum_i angle(r_i, r_i+1) n.(r_i x r_i+1) / |r_i x r_i+1||.
+double polygonIrradiance(const std::vector<std::array<double, 3>>& corners, double px, double py) {
+  double sum = 0;
+  for (size_t i = 0; i < corners.size(); ++i) {
+    const std::array<double, 3>& a = corners[i];
+    const std::array<double, 3>& b = corners[(i + 1) % corners.size()];
+    double ra[3] = {a[0] - px, a[1] - py, a[2]}, rb[3] = {b[0] - px, b[1] - py, b[2]};
+    double la = std::sqrt(ra[0] * ra[0] + ra[1] * ra[1] + ra[2] * ra[2]);
+    double lb = std::sqrt(rb[0] * rb[0] + rb[1] * rb[1] + rb[2] * rb[2]);
+    double angle = std::acos((ra[0] * rb[0] + ra[1] * rb[1] + ra[2] * rb[2]) / (la * lb));
+    double cz = ra[0] * rb[1] - ra[1] * rb[0];
+    double cl = std::sqrt(std::pow(ra[1] * rb[2] - ra[2] * rb[1], 2) + std::pow(ra[2] * rb[0] - ra[0] * rb[2], 2) + cz * cz);
+    sum += angle * cz / cl;  // n = (0, 0, 1)
+  }
+  return 0.5 * std::fabs(sum);
+}
+
+// A 2x2 rectangle area light of radiance 1, 2 above a Lambert plane (diffuse 1), `extra` in
+// the scene, rendered 8x8 over [-2, 2]^2.
+std::vector<float> renderUnderAreaLight(const std::string& extra, const std::string& members, uint64_t* lightSamples) {
   RenderSession session;
-  SceneRun& run = session.run;
-  render::Renderer& renderer = session.renderer;
-  run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
-           "options \"opt\" samples 0 0 end options\n"
-           "camera \"cam\" focal infinity aperture 4 aspect 1 resolution 8 8 end camera\n"
-           "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -10 1 end instance\n"
-           "light \"area\" \"t_area_light\" (\"radiance\" 1 1 1, \"normal\" 0 0 -1, \"area\" 4)\n"
-           "  origin 0 0 0 rectangle 2 0 0 0 2 0 32 32 end light\n"
-           "instance \"l_i\" \"area\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -2 1 end instance\n"
-           "material \"m\" \"t_lambert\" (\"diffuse\" 1 1 1, \"lights\" [\"l_i\"]) end material\n"
-           "object \"plane\" group -4 -4 0 4 -4 0 4 4 0 -4 4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
-           "instance \"p\" \"plane\" material \"m\" end instance\n"
-           "instgroup \"root\" \"cam_i\" \"l_i\" \"p\" end instgroup\n"
-           "render \"root\" \"cam_i\" \"opt\"\n");
-  ASSERT_TRUE(run.errors().empty()) << run.errors().front();
-  const double corners[4][3] = {{-1, -1, 2}, {1, -1, 2}, {1, 1, 2}, {-1, 1, 2}};
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" samples 0 0 end options\n"
+                   "camera \"cam\" focal infinity aperture 4 aspect 1 resolution 8 8 end camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -10 1 end instance\n"
+                   "light \"area\" \"t_area_light\" (\"radiance\" 1 1 1, \"normal\" 0 0 -1, \"area\" 4, \"shadow\" on)\n"
+                   "  origin 0 0 0 rectangle 2 0 0 0 2 0 32 32 end light\n"
+                   "instance \"l_i\" \"area\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -2 1 end instance\n"
+                   "material \"m\" \"t_lambert\" (\"diffuse\" 1 1 1, \"lights\" [\"l_i\"]) end material\n"
+                   "object \"plane\" group -4 -4 0 4 -4 0 4 4 0 -4 4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "instance \"p\" \"plane\" material \"m\" end instance\n" + extra +
+                   "instgroup \"root\" \"cam_i\" \"l_i\" \"p\" " + members + " end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n");
+  EXPECT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  if (lightSamples) *lightSamples = session.renderer.statistics().lightSamples;
+  return session.renderer.image().pixels;
+}
+
+TEST(Renderer, RectangleAreaLightMatchesLambertsPolygonFormula) {
+  uint64_t lightSamples = 0;
+  std::vector<float> im = renderUnderAreaLight("", "", &lightSamples);
   double worst = 0;
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 8; ++x) {
       double px = (x + 0.5 - 4) * 0.5, py = (y + 0.5 - 4) * 0.5;
-      double sum = 0;
-      for (int i = 0; i < 4; ++i) {
-        const double* a = corners[i];
-        const double* b = corners[(i + 1) % 4];
-        double ra[3] = {a[0] - px, a[1] - py, a[2]}, rb[3] = {b[0] - px, b[1] - py, b[2]};
-        double la = std::sqrt(ra[0] * ra[0] + ra[1] * ra[1] + ra[2] * ra[2]);
-        double lb = std::sqrt(rb[0] * rb[0] + rb[1] * rb[1] + rb[2] * rb[2]);
-        double angle = std::acos((ra[0] * rb[0] + ra[1] * rb[1] + ra[2] * rb[2]) / (la * lb));
-        double cz = ra[0] * rb[1] - ra[1] * rb[0];
-        double cl = std::sqrt(std::pow(ra[1] * rb[2] - ra[2] * rb[1], 2) + std::pow(ra[2] * rb[0] - ra[0] * rb[2], 2) + cz * cz);
-        sum += angle * cz / cl;  // n = (0, 0, 1)
-      }
-      double expected = 0.5 * std::fabs(sum);
-      double got = renderer.image().pixels[(size_t(y) * 8 + x) * 4];
-      worst = std::max(worst, std::fabs(got - expected) / expected);
+      double expected = polygonIrradiance({{-1, -1, 2}, {1, -1, 2}, {1, 1, 2}, {-1, 1, 2}}, px, py);
+      worst = std::max(worst, std::fabs(im[(size_t(y) * 8 + x) * 4] - expected) / expected);
     }
   EXPECT_LT(worst, 0.01);  // 1024 stratified samples per point
-  EXPECT_EQ(renderer.statistics().lightSamples, 64u * 1024u);
+  EXPECT_EQ(lightSamples, 64u * 1024u);
+}
+
+// A penumbra in closed form: a blocker over x < 0 halfway up hides, from (px, py, 0), the
+// part of the light with x < -px; the rest shines by the polygon formula. (The blocker faces
+// up and `face back` hides it from the eye, not from shadow rays.)
+TEST(Renderer, AreaLightPenumbraMatchesThePartOfTheLightInView) {
+  std::vector<float> im = renderUnderAreaLight(
+      "object \"half\" group -9 -9 0 0 -9 0 0 9 0 -9 9 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+      "instance \"blocker\" \"half\" face back transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 1 end instance\n",
+      "\"blocker\"", nullptr);
+  double worst = 0;
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      double px = (x + 0.5 - 4) * 0.5, py = (y + 0.5 - 4) * 0.5;
+      double left = std::max(-1.0, -px);
+      double expected = left >= 1 ? 0 : polygonIrradiance({{left, -1, 2}, {1, -1, 2}, {1, 1, 2}, {left, 1, 2}}, px, py);
+      worst = std::max(worst, std::fabs(im[(size_t(y) * 8 + x) * 4] - expected));
+    }
+  EXPECT_LT(worst, 0.01);  // the full light gives up to 0.55 here
 }
 
 // An image texture read through OpenImageIO: pixel centres of a 2x2 render fall on texel

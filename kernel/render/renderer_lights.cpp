@@ -97,18 +97,18 @@ bool Renderer::sampleLight(void* resultOut, void* directionOut, float* dotNl, vo
   ls.dot_nd = -*dotNl;
   auto bound = lightShaders_.find(light->light);
   if (bound == lightShaders_.end() || bound->second.empty()) return false;
+  // A sample the light shader turns down (shadowed, outside its cone) is black but still a
+  // sample: the loop goes on while samples remain, and the shader divides by all of them.
   ++tCounters.shaderCalls;
   if (!shaders_.run(bound->second, result, &ls)) {
     *result = miColor{0, 0, 0, 0};
-    return false;
+    return true;
   }
   // The light crossed the surface's volume on its way: once for the whole distance, unless
   // `shadow segments` has the shadow ray call it for each segment instead.
   ls.volume = surface->volume;
-  if (ls.volume && options_ && options_->shadow != 's' && !runVolume(ls.volume, result, &ls)) {
+  if (ls.volume && options_ && options_->shadow != 's' && !runVolume(ls.volume, result, &ls))
     *result = miColor{0, 0, 0, 0};
-    return false;
-  }
   return true;
 }
 
