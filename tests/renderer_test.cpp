@@ -699,6 +699,44 @@ TEST(Renderer, AreaLightPenumbraMatchesThePartOfTheLightInView) {
   EXPECT_LT(worst, 0.01);  // the full light gives up to 0.55 here
 }
 
+// `filter`: a 2x2 checker tiled 64 times across a 4x4-pixel orthographic view: each pixel
+// covers 16 x 16 tiles, so the filtered lookup is their average (0.5) where the unfiltered one
+// reads the single texel under the pixel centre (the coordinates put every centre on one).
+TEST(Renderer, FilteredTexturesAverageWhatAPixelCovers) {
+  std::string file = "/tmp/sandray_checker_" + std::to_string(::getpid()) + ".exr";
+  render::ImageBuffer texels;
+  texels.width = texels.height = 2;
+  texels.pixels = {1, 1, 1, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1, 1};
+  render::OutputSettings out;
+  out.dataType = "rgba_fp";
+  out.path = file;
+  std::string error;
+  ASSERT_TRUE(render::writeImage(texels, out, error)) << error;
+  RenderSession session;
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" samples 0 0 end options\n"
+                   "camera \"cam\" focal infinity aperture 2 aspect 1 resolution 4 4 end camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+                   "filter color texture \"smooth\" \"" + file + "\"\n"
+                   "color texture \"sharp\" \"" + file + "\"\n"
+                   "material \"m\" \"t_tex\" (\"tex\" \"smooth\") end material\n"
+                   "material \"raw\" \"t_tex\" (\"tex\" \"sharp\") end material\n"
+                   "object \"quad\" group -1 -1 0 1 -1 0 1 1 0 -1 1 0  0.25 0.25 0 64.25 0.25 0 64.25 64.25 0 0.25 64.25 0\n"
+                   "  v 0 t 4 v 1 t 5 v 2 t 6 v 3 t 7 c 0 1 2 3 end group end object\n"
+                   "instance \"q\" \"quad\" material \"m\" end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  for (int i = 0; i < 16; ++i) EXPECT_NEAR(session.renderer.image().pixels[size_t(i) * 4], 0.5f, 0.05f) << i;
+  session.run.text("incremental instance \"q\" \"quad\" material \"raw\" end instance\nrender \"root\" \"cam_i\" \"opt\"\n",
+                   "raw.mi");
+  for (int i = 0; i < 16; ++i) {
+    float v = session.renderer.image().pixels[size_t(i) * 4];
+    EXPECT_TRUE(v < 0.05f || v > 0.95f) << i << ": " << v;
+  }
+  std::remove(file.c_str());
+}
+
 // An image texture read through OpenImageIO: pixel centres of a 2x2 render fall on texel
 // centres of a 2x2 image, so bilinear lookups return the texels exactly.
 TEST(Renderer, ImageTexturesAreLookedUpAtTheTextureCoordinates) {

@@ -245,6 +245,9 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   if (const mi::Statement* t = find(cameraInstance.element, "transform"))
     if (t->args.size() == 16)
       for (size_t i = 0; i < 16; ++i) cs.worldToCamera[i] = static_cast<float>(t->args[i].number);
+  // A pixel's size for the texture filter: its angle (perspective) or its width (orthographic).
+  pixelSpread_ = cs.orthographic ? 0.0f : cs.aperture / float(std::max(1, cs.xResolution)) / std::max(1e-6f, cs.focal);
+  pixelWidth_ = cs.orthographic ? cs.aperture / float(std::max(1, cs.xResolution)) : 0.0f;
   CameraModel camera;
   const char* problem = nullptr;
   if (!camera.configure(cs, &problem)) {

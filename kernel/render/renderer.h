@@ -49,6 +49,13 @@ struct RenderOverrides {
   std::string outputType;                // -file_type
 };
 
+// A hit being shaded: how far its ray came from the eye, and its pixel's footprint in
+// texture space 0 (what a filtered texture averages over; all zero without coordinates).
+struct ShadingFootprint {
+  double pathLength = 0;
+  TextureCache::Footprint texture;
+};
+
 class Renderer final : public RenderHandler, private plugins::RenderServices, private SampleSource {
  public:
   explicit Renderer(plugins::ShaderHost& shaders);
@@ -95,6 +102,8 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   // then the volume the ray came through.
   bool shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, miColor* result);
   bool shadeEnvironment(const Ray& ray, const RaySource& from, miColor* result);
+  // The hit being shaded on this thread (innermost); null outside a hit.
+  static const ShadingFootprint* currentFootprint();
   // Runs the volume shader list of `volume` on `result`: its return value replaces the shader's.
   bool runVolume(miTag volume, miColor* result, miState* state);
   miTag bindVolume(const mi::ShaderList& shaders);  // 0 when there is nothing to bind
@@ -128,6 +137,10 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   std::vector<plugins::BoundList> volumes_;
   std::map<db::Tag, miTag> materialVolumes_;
   miTag cameraVolume_ = 0;
+  // The size of a pixel: its angle for perspective cameras, its width for orthographic
+  // ones; with the distance a ray has travelled, the width of its cone at a hit (the texture
+  // filter's footprint).
+  float pixelSpread_ = 0, pixelWidth_ = 0;
   const CameraModel* eyeCamera_ = nullptr;  // during the pixel loop
   ImageBuffer image_;
   RenderStatistics stats_;
@@ -143,7 +156,7 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   // version each had at the last render, to notice `touch` and incremental changes.
   struct TextureFile {
     std::string path;
-    bool filtered = false;
+    float filterScale = 0;  // `filter [scale]`: 0 unfiltered, else the footprint's multiplier
   };
   std::map<db::Tag, TextureFile> textureFiles_;
   std::map<db::Tag, uint64_t> textureVersions_;

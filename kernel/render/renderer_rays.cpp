@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "render/ray_math.h"
 #include "shader.h"
@@ -26,6 +27,22 @@ bool Renderer::culls(const SceneInstance& instance, const Vec3& objectNormal, co
   if (face == 'a' || face == 0) return false;
   bool back = dot(normalToWorld(instance.worldToLocal, objectNormal), direction) > 0;
   return (face == 'f' && back) || (face == 'b' && !back);
+}
+
+namespace {
+
+thread_local std::vector<ShadingFootprint> tFootprints;
+
+// Keeps a hit's footprint on the thread's stack while its shaders run.
+struct FootprintScope {
+  explicit FootprintScope(const ShadingFootprint& f) { tFootprints.push_back(f); }
+  ~FootprintScope() { tFootprints.pop_back(); }
+};
+
+}  // namespace
+
+const ShadingFootprint* Renderer::currentFootprint() {
+  return tFootprints.empty() ? nullptr : &tFootprints.back();
 }
 
 bool Renderer::trace(const Ray& ray, const RaySource& from, miColor* result) {
@@ -119,6 +136,41 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
     state.tex_list = &uv;
     state.tex = uv;
   }
+  // The pixel's cone at this hit, laid on the surface (its width across the ray, stretched by
+  // 1 / cos along it) and carried into texture space 0 through the triangle's edges: what a
+  // filtered texture averages over.
+  ShadingFootprint footprint;
+  footprint.pathLength = (parent && !tFootprints.empty() ? tFootprints.back().pathLength : 0) + state.dist;
+  if (!mesh.uvs.empty()) {
+    const float* p0 = &mesh.positions[size_t(i0) * 4];
+    const float* p1 = &mesh.positions[size_t(i1) * 4];
+    const float* p2 = &mesh.positions[size_t(i2) * 4];
+    Vec3 e1 = transformVector(si.localToWorld, Vec3{p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]});
+    Vec3 e2 = transformVector(si.localToWorld, Vec3{p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]});
+    const float *t0 = &mesh.uvs[size_t(i0) * 3], *t1 = &mesh.uvs[size_t(i1) * 3], *t2 = &mesh.uvs[size_t(i2) * 3];
+    float g11 = dot(e1, e1), g12 = dot(e1, e2), g22 = dot(e2, e2), det = g11 * g22 - g12 * g12;
+    Vec3 across = cross(geometric, ray.direction);
+    if (dot(across, across) < 1e-12f)  // head on: any direction in the surface will do
+      across = cross(geometric, std::fabs(geometric.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0});
+    across = unit(across);
+    float facing = std::max(0.05f, std::fabs(dot(geometric, ray.direction)));
+    float cone = pixelWidth_ + pixelSpread_ * static_cast<float>(footprint.pathLength);
+    if (det > 0) {
+      Vec3 along = cross(across, geometric);  // unit: across and geometric are orthonormal
+      // A vector in the triangle's plane as a e1 + b e2, then the same in texture space.
+      auto toTexture = [&](const Vec3& v, float& ds, float& dt) {
+        float v1 = dot(v, e1), v2 = dot(v, e2);
+        float a = (g22 * v1 - g12 * v2) / det, b = (g11 * v2 - g12 * v1) / det;
+        ds = a * (t1[0] - t0[0]) + b * (t2[0] - t0[0]);
+        dt = a * (t1[1] - t0[1]) + b * (t2[1] - t0[1]);
+      };
+      toTexture(Vec3{across.x * cone, across.y * cone, across.z * cone}, footprint.texture.dsdx, footprint.texture.dtdx);
+      float stretched = cone / facing;
+      toTexture(Vec3{along.x * stretched, along.y * stretched, along.z * stretched}, footprint.texture.dsdy,
+                footprint.texture.dtdy);
+    }
+  }
+  FootprintScope scope(footprint);
   db::Tag material = mesh.materials[prim] ? mesh.materials[prim] : si.material;
   state.material = material;
   // The ray came through `volume`; a refraction or transparency ray from here goes into the

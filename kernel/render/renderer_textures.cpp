@@ -28,7 +28,8 @@ void Renderer::resolveTextureFiles(const db::Database& db) {
         if (slash != std::string::npos) t.path = scene.substr(0, slash + 1) + t.path;
       }
     }
-    for (const mi::Statement& s : e.element.statements) t.filtered = t.filtered || s.keyword == "filter";
+    for (const mi::Statement& s : e.element.statements)
+      if (s.keyword == "filter") t.filterScale = s.args.empty() ? 1.0f : std::max(0.0f, float(s.args[0].number));
     // A texture changed or touched since the last render is read from its file again.
     auto seen = textureVersions_.find(e.tag);
     if (seen != textureVersions_.end() && seen->second != e.version) textures_.reload(t.path);
@@ -66,9 +67,18 @@ bool Renderer::lookupTexture(unsigned tag, void* stateIn, const float* coord, in
   auto known = textureFiles_.find(tag);
   if (known == textureFiles_.end()) return false;
   const std::string& file = known->second.path;
-  const bool filtered = known->second.filtered;
+  // Filtered: what the pixel's cone covers at the hit, in texture space 0 (so a shader that
+  // scales the coordinates filters with the unscaled footprint, as in mental ray), times the
+  // element's `filter` scale.
+  const ShadingFootprint* hit = currentFootprint();
+  TextureCache::Footprint scaled;
+  const TextureCache::Footprint* footprint = nullptr;
+  if (float k = known->second.filterScale; k > 0 && hit) {
+    scaled = TextureCache::Footprint{hit->texture.dsdx * k, hit->texture.dtdx * k, hit->texture.dsdy * k, hit->texture.dtdy * k};
+    footprint = &scaled;
+  }
   std::string error;
-  if (textures_.lookup(file, coord[0], coord[1], filtered, channels, out, error)) return true;
+  if (textures_.lookup(file, coord[0], coord[1], footprint, channels, out, error)) return true;
   {
     std::lock_guard<std::mutex> guard(textureLock_);
     if (!textureFailed_[tag] && messages_) {

@@ -25,16 +25,17 @@ TextureCache::TextureCache() : system_(new System) {}
 
 TextureCache::~TextureCache() = default;
 
-bool TextureCache::lookup(const std::string& file, float s, float t, bool filtered, int channels, float* out,
+bool TextureCache::lookup(const std::string& file, float s, float t, const Footprint* footprint, int channels, float* out,
                           std::string& error) {
   OIIO::TextureSystem* ts = system_->get();
   OIIO::TextureOpt options;
   options.swrap = options.twrap = OIIO::TextureOpt::WrapPeriodic;
   options.interpmode = OIIO::TextureOpt::InterpBilinear;
-  options.mipmode = filtered ? OIIO::TextureOpt::MipModeTrilinear : OIIO::TextureOpt::MipModeNoMIP;
+  options.mipmode = footprint ? OIIO::TextureOpt::MipModeAniso : OIIO::TextureOpt::MipModeNoMIP;
   options.fill = 0;
   // OpenImageIO's t runs down from the top row; mental ray's up from the bottom.
-  bool ok = ts->texture(OIIO::ustring(file), options, s, 1.0f - t, 0, 0, 0, 0, channels, out);
+  Footprint f = footprint ? *footprint : Footprint{};
+  bool ok = ts->texture(OIIO::ustring(file), options, s, 1.0f - t, f.dsdx, -f.dtdx, f.dsdy, -f.dtdy, channels, out);
   if (!ok) error = ts->geterror();
   return ok;
 }
