@@ -1,6 +1,7 @@
 // -echo: canonical output, and echo(parse(echo(parse(x)))) == echo(parse(x)) for every case.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -35,8 +36,20 @@ TEST(Echo, EveryCaseRoundTripsByteForByte) {
     std::filesystem::path scene = dir.path() / "scene.mi";
     if (!std::filesystem::exists(scene)) continue;
     ++cases;
+    // Render cases link the test shaders; this binary has no renderer, so their `render`
+    // says so and nothing else may be wrong.
+    const bool renderCase = std::filesystem::exists(dir.path() / "tolerance.txt");
+    SessionOptions options;
+    if (renderCase) {
+      options.includePaths = {SANDRAY_TEST_SHADER_SOURCE};
+      options.libraryPaths = {SANDRAY_TEST_SHADER_DIR};
+    }
     std::vector<std::string> errors;
-    std::string first = echoOf(readFile(scene), &errors);
+    std::string first = echoOf(readFile(scene), &errors, options);
+    if (renderCase)
+      errors.erase(std::remove_if(errors.begin(), errors.end(),
+                                  [](const std::string& e) { return e.find("no renderer is attached") != std::string::npos; }),
+                   errors.end());
     EXPECT_FALSE(first.empty()) << scene;
     std::string second = echoOf(first);
     EXPECT_EQ(first, second) << scene;

@@ -60,8 +60,8 @@ struct SceneRun {
 };
 
 // Parses `mi` and returns the -echo output.
-inline std::string echoOf(const std::string& mi, std::vector<std::string>* errors = nullptr) {
-  SceneRun r({}, true);
+inline std::string echoOf(const std::string& mi, std::vector<std::string>* errors = nullptr, SessionOptions options = {}) {
+  SceneRun r(options, true);
   r.text(mi);
   if (errors) *errors = r.errors();
   return r.echo.text();

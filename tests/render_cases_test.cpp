@@ -1,0 +1,95 @@
+// Render cases: every tests/cases/<name>/ with a tolerance.txt holds a scene.mi (using the
+// test shaders) and the expected.exr that scripts/update-render-cases rendered from it and
+// a person looked at. Each scene is rendered again, on one thread and on two, and compared
+// with the expected image through OpenImageIO.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "render/renderer.h"
+#include "test_support.h"
+
+namespace sandray::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> renderCases() {
+  std::vector<std::string> names;
+  for (const auto& dir : fs::directory_iterator(SANDRAY_TEST_CASES))
+    if (fs::exists(dir.path() / "tolerance.txt")) names.push_back(dir.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// tolerance.txt: `fail X` (a pixel channel differing by more fails), `fail_fraction F` (at
+// most this share of pixels may fail), `rmse R` (root mean square error over all channels).
+std::map<std::string, double> readTolerance(const fs::path& file) {
+  std::map<std::string, double> t{{"fail", 0.01}, {"fail_fraction", 0.0}, {"rmse", 0.001}};
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string key;
+    double value = 0;
+    if (words >> key >> value) t[key] = value;
+  }
+  return t;
+}
+
+std::vector<float> renderCase(const fs::path& scene, const std::string& output, int threads) {
+  SessionOptions options;
+  options.includePaths = {SANDRAY_TEST_SHADER_SOURCE};
+  options.libraryPaths = {SANDRAY_TEST_SHADER_DIR};
+  SceneRun run(options);
+  render::Renderer renderer(run.session->shaders());
+  render::RenderOverrides overrides;
+  overrides.outputPath = output;
+  renderer.setOverrides(overrides);
+  renderer.setThreads(threads);
+  run.session->builder().setRenderHandler(&renderer);
+  run.session->parseFiles({scene.string()});
+  EXPECT_TRUE(run.errors().empty()) << run.errors().front();
+  return renderer.image().pixels;
+}
+
+class RenderCase : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RenderCase, MatchesTheExpectedImageOnAnyNumberOfThreads) {
+  const fs::path dir = fs::path(SANDRAY_TEST_CASES) / GetParam();
+  const std::string output = "/tmp/sandray_case_" + GetParam() + "_" + std::to_string(::getpid()) + ".exr";
+  std::vector<float> one = renderCase(dir / "scene.mi", output, 1);
+  std::vector<float> two = renderCase(dir / "scene.mi", output, 2);
+  EXPECT_TRUE(one == two) << "the image depends on the number of threads";
+  std::map<std::string, double> tolerance = readTolerance(dir / "tolerance.txt");
+  OIIO::ImageBuf rendered(output), expected((dir / "expected.exr").string());
+  ASSERT_TRUE(rendered.read()) << rendered.geterror();
+  ASSERT_TRUE(expected.read()) << expected.geterror() << " (scripts/update-render-cases makes it)";
+  ASSERT_EQ(rendered.spec().width, expected.spec().width);
+  ASSERT_EQ(rendered.spec().height, expected.spec().height);
+  OIIO::ImageBufAlgo::CompareResults c =
+      OIIO::ImageBufAlgo::compare(rendered, expected, float(tolerance["fail"]), float(tolerance["fail"]));
+  const double pixels = double(expected.spec().width) * expected.spec().height;
+  EXPECT_LE(double(c.nfail), tolerance["fail_fraction"] * pixels) << c.nfail << " pixels differ by more than "
+                                                                  << tolerance["fail"] << " (worst " << c.maxerror
+                                                                  << " at " << c.maxx << "," << c.maxy << ")";
+  EXPECT_LE(c.rms_error, tolerance["rmse"]);
+  std::remove(output.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, RenderCase, ::testing::ValuesIn(renderCases()),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
+TEST(RenderCases, ThereAreSome) { EXPECT_GE(renderCases().size(), 4u); }
+
+}  // namespace
+}  // namespace sandray::test
