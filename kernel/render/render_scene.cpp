@@ -40,28 +40,77 @@ RenderScene::RenderScene(Messages& messages, plugins::ElementViews& views)
 
 RenderScene::~RenderScene() {
   if (top_) rtcReleaseScene(top_);
-  for (auto& [tag, mesh] : meshes_)
-    if (mesh->bvh) rtcReleaseScene(mesh->bvh);
+  for (auto& [tag, bvh] : bvhs_) rtcReleaseScene(bvh);
   rtcReleaseDevice(device_);
 }
 
 size_t RenderScene::triangles() const {
   size_t n = 0;
-  for (const auto& [tag, mesh] : meshes_) n += mesh->indices.size() / 3;
+  for (const auto& [tag, mesh] : meshes_) n += mesh->triangles();
   return n;
 }
 
-bool RenderScene::buildMesh(const db::Database& db, const mi::Element& object, Mesh& mesh) {
-  mesh = Mesh{};
-  if (!object.geometry) return true;
+namespace {
+
+// What an object's mesh needs at most: vertices and triangles, from the parsed arrays.
+struct MeshSize {
+  size_t vertices = 0, triangles = 0;
+  size_t bytes() const { return (vertices + 1) * 16 + vertices * 24 + triangles * 16 + 4096; }
+};
+
+MeshSize meshSize(const mi::Element& object) {
+  MeshSize m;
+  if (!object.geometry) return m;
   for (const mi::ObjectGroup& g : object.geometry->groups) {
-    uint32_t base = static_cast<uint32_t>(mesh.positions.size() / 4);
-    std::vector<Point3> points(g.vertexCount);
-    bool hasNormals = false, hasUvs = false;
+    m.vertices += g.vertexCount;
+    // A polygon of n vertices with h holes gives n - 2 + 2h triangles (a strip of n, n - 2).
+    size_t polygons = 0;
+    for (const mi::PolygonRun& run : g.polygonRuns) polygons += run.count;
+    m.triangles += g.indices.size() + 2 * g.holes.size() - std::min(g.indices.size(), 2 * polygons);
+  }
+  for (const mi::TriangleList& t : object.geometry->trilists) {
+    m.vertices += t.vertexCount;
+    m.triangles += t.triangleCount;
+  }
+  return m;
+}
+
+}  // namespace
+
+bool RenderScene::buildMesh(const db::Database& db, const mi::Element& object, Mesh& mesh) {
+  if (!object.geometry) return true;
+  // The arrays are sized up front from the parsed ones and filled in place in the arena.
+  const MeshSize size = meshSize(object);
+  bool hasNormals = false, hasUvs = false;
+  for (const mi::ObjectGroup& g : object.geometry->groups)
     for (const mi::VertexRun& run : g.vertexRuns) {
       hasNormals = hasNormals || run.layout.normal;
       hasUvs = hasUvs || !run.layout.textures.empty();
     }
+  for (const mi::TriangleList& t : object.geometry->trilists) hasNormals = hasNormals || (t.layout.size() > 1 && t.layout[1] == "n");
+  if (!arena_->allocate(mesh.positions, (size.vertices + 1) * 4) ||
+      (hasNormals && !arena_->allocate(mesh.normals, size.vertices * 3)) ||
+      (hasUvs && !arena_->allocate(mesh.uvs, size.vertices * 3)) || !arena_->allocate(mesh.indices, size.triangles * 3) ||
+      !arena_->allocate(mesh.materials, size.triangles))
+    return false;
+  size_t vertex = 0, triangle = 0;
+  auto addVertex = [&](const float* p, const float* n, const float* uv) {
+    std::copy(p, p + 3, &mesh.positions[vertex * 4]);
+    if (hasNormals && n) std::copy(n, n + 3, &mesh.normals[vertex * 3]);
+    if (hasUvs && uv) std::copy(uv, uv + 3, &mesh.uvs[vertex * 3]);
+    ++vertex;
+  };
+  auto addTriangle = [&](uint32_t a, uint32_t b, uint32_t c, db::Tag material) {
+    if (triangle >= size.triangles) return;
+    mesh.indices[triangle * 3] = a;
+    mesh.indices[triangle * 3 + 1] = b;
+    mesh.indices[triangle * 3 + 2] = c;
+    mesh.materials[triangle] = material;
+    ++triangle;
+  };
+  for (const mi::ObjectGroup& g : object.geometry->groups) {
+    uint32_t base = static_cast<uint32_t>(vertex);
+    std::vector<Point3> points(g.vertexCount);
     for (size_t r = 0; r < g.vertexRuns.size(); ++r) {
       const mi::VertexRun& run = g.vertexRuns[r];
       uint32_t end = r + 1 < g.vertexRuns.size() ? g.vertexRuns[r + 1].firstVertex : g.vertexCount;
@@ -70,25 +119,11 @@ bool RenderScene::buildMesh(const db::Database& db, const mi::Element& object, M
         const uint32_t* d = g.vertexData.data() + run.dataOffset + size_t(v - run.firstVertex) * stride;
         const float* p = g.vectors.data() + size_t(d[0]) * 3;
         points[v] = Point3{p[0], p[1], p[2]};
-        mesh.positions.insert(mesh.positions.end(), {p[0], p[1], p[2], 0.0f});
         size_t k = 1;
-        if (hasNormals) {
-          if (run.layout.normal) {
-            const float* n = g.vectors.data() + size_t(d[k++]) * 3;
-            mesh.normals.insert(mesh.normals.end(), {n[0], n[1], n[2]});
-          } else {
-            mesh.normals.insert(mesh.normals.end(), {0.0f, 0.0f, 0.0f});
-          }
-        }
+        const float* n = run.layout.normal ? g.vectors.data() + size_t(d[k++]) * 3 : nullptr;
         k += run.layout.derivs;
-        if (hasUvs) {
-          if (!run.layout.textures.empty()) {
-            const float* t = g.vectors.data() + size_t(d[k]) * 3;
-            mesh.uvs.insert(mesh.uvs.end(), {t[0], t[1], t[2]});
-          } else {
-            mesh.uvs.insert(mesh.uvs.end(), {0.0f, 0.0f, 0.0f});
-          }
-        }
+        const float* uv = !run.layout.textures.empty() ? g.vectors.data() + size_t(d[k]) * 3 : nullptr;
+        addVertex(p, n, uv);
       }
     }
     std::vector<db::Tag> materialTags;
@@ -97,6 +132,7 @@ bool RenderScene::buildMesh(const db::Database& db, const mi::Element& object, M
       materialTags.push_back(m ? m->tag : db::kNullTag);
     }
     size_t sizeCursor = 0, holeCursor = 0;
+    std::vector<uint32_t> tris;
     for (const mi::PolygonRun& run : g.polygonRuns) {
       size_t index = run.firstIndex;
       db::Tag material = !run.labelled && run.material >= 0 ? materialTags[size_t(run.material)] : db::kNullTag;
@@ -112,63 +148,115 @@ bool RenderScene::buildMesh(const db::Database& db, const mi::Element& object, M
           }
           loops.back().push_back(g.indices[index]);
         }
-        std::vector<uint32_t> tris;
+        tris.clear();
         if (run.kind == mi::PolygonRun::Kind::Strip) {
-          const std::vector<uint32_t>& s = loops[0];
-          for (size_t i = 0; i + 2 < s.size(); ++i)
-            tris.insert(tris.end(), i % 2 ? std::initializer_list<uint32_t>{s[i + 1], s[i], s[i + 2]}
-                                          : std::initializer_list<uint32_t>{s[i], s[i + 1], s[i + 2]});
+          const std::vector<uint32_t>& strip = loops[0];
+          for (size_t i = 0; i + 2 < strip.size(); ++i)
+            tris.insert(tris.end(), i % 2 ? std::initializer_list<uint32_t>{strip[i + 1], strip[i], strip[i + 2]}
+                                          : std::initializer_list<uint32_t>{strip[i], strip[i + 1], strip[i + 2]});
         } else if (run.kind == mi::PolygonRun::Kind::Fan) {
           triangulatePolygon(points, {loops[0]}, true, tris);
         } else {
           triangulatePolygon(points, loops, run.kind == mi::PolygonRun::Kind::Convex, tris);
         }
-        for (uint32_t t : tris) mesh.indices.push_back(base + t);
-        mesh.materials.insert(mesh.materials.end(), tris.size() / 3, material);
+        for (size_t t = 0; t + 2 < tris.size(); t += 3) addTriangle(base + tris[t], base + tris[t + 1], base + tris[t + 2], material);
       }
     }
   }
   for (const mi::TriangleList& t : object.geometry->trilists) {
-    uint32_t base = static_cast<uint32_t>(mesh.positions.size() / 4);
+    uint32_t base = static_cast<uint32_t>(vertex);
     bool normals = t.layout.size() > 1 && t.layout[1] == "n";
     for (uint32_t v = 0; v < t.vertexCount; ++v) {
       const float* f = t.vertices.data() + size_t(v) * t.floatsPerVertex;
-      mesh.positions.insert(mesh.positions.end(), {f[0], f[1], f[2], 0.0f});
-      if (normals) mesh.normals.insert(mesh.normals.end(), {f[3], f[4], f[5]});
+      addVertex(f, normals ? f + 3 : nullptr, nullptr);
     }
-    for (uint32_t i : t.indices) mesh.indices.push_back(base + i);
-    mesh.materials.insert(mesh.materials.end(), t.triangleCount, db::kNullTag);
+    for (size_t i = 0; i + 2 < t.indices.size(); i += 3)
+      addTriangle(base + t.indices[i], base + t.indices[i + 1], base + t.indices[i + 2], db::kNullTag);
   }
-  if (!mesh.normals.empty() && mesh.normals.size() / 3 != mesh.positions.size() / 4) mesh.normals.clear();
-  if (!mesh.uvs.empty() && mesh.uvs.size() / 3 != mesh.positions.size() / 4) mesh.uvs.clear();
-  if (mesh.indices.empty()) return true;
-  mesh.positions.insert(mesh.positions.end(), 4, 0.0f);  // Embree's 16-byte loads may read past the last vertex
-  mesh.bvh = rtcNewScene(device_);
-  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.positions.data(), 0,
-                             4 * sizeof(float), mesh.positions.size() / 4 - 1);
-  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.indices.data(), 0,
-                             3 * sizeof(uint32_t), mesh.indices.size() / 3);
-  rtcCommitGeometry(geometry);
-  rtcAttachGeometry(mesh.bvh, geometry);
-  rtcReleaseGeometry(geometry);
-  rtcCommitScene(mesh.bvh);
+  // Degenerate polygons may give fewer triangles than the count allows for.
+  mesh.indices.shrink(triangle * 3);
+  mesh.materials.shrink(triangle);
   return true;
 }
 
+void RenderScene::releaseMesh(db::Tag object) {
+  if (auto bvh = bvhs_.find(object); bvh != bvhs_.end()) {
+    rtcReleaseScene(bvh->second);
+    bvhs_.erase(bvh);
+  }
+  auto slot = meshes_.find(object);
+  if (slot == meshes_.end()) return;
+  Mesh* mesh = slot->second;
+  arena_->release(mesh->positions);
+  arena_->release(mesh->normals);
+  arena_->release(mesh->uvs);
+  arena_->release(mesh->indices);
+  arena_->release(mesh->materials);
+  arena_->destroy(mesh);
+  meshes_.erase(slot);
+}
+
 const Mesh* RenderScene::meshFor(const db::Database& db, const db::StoredElement& object) {
-  auto& slot = meshes_[object.tag];
-  if (slot && slot->version == object.version) return slot.get();
-  if (slot && slot->bvh) rtcReleaseScene(slot->bvh);
-  slot = std::make_unique<Mesh>();
-  buildMesh(db, object.element, *slot);
-  slot->version = object.version;
+  if (auto slot = meshes_.find(object.tag); slot != meshes_.end() && slot->second->version == object.version)
+    return slot->second;
+  releaseMesh(object.tag);
+  Mesh* mesh = arena_->create<Mesh>();
+  if (!mesh) return nullptr;
+  meshes_[object.tag] = mesh;
+  mesh->version = object.version;
   ++meshesBuilt_;
-  return slot.get();
+  if (!buildMesh(db, object.element, *mesh)) {
+    releaseMesh(object.tag);
+    return nullptr;
+  }
+  if (mesh->triangles() == 0) return mesh;
+  RTCScene bvh = rtcNewScene(device_);
+  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh->positions.data(), 0,
+                             4 * sizeof(float), mesh->vertices());
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh->indices.data(), 0,
+                             3 * sizeof(uint32_t), mesh->triangles());
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(bvh, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(bvh);
+  bvhs_[object.tag] = bvh;
+  return mesh;
+}
+
+bool RenderScene::reserveArena(const db::Database& db, const std::vector<db::Tag>& objects, bool grow,
+                               const SourceLocation& at) {
+  size_t needed = 1 << 20;  // the tables, and slack for the allocator
+  size_t live = 0;
+  for (db::Tag tag : objects) {
+    const db::StoredElement* object = db.get(tag);
+    if (!object) continue;
+    auto slot = meshes_.find(tag);
+    size_t bytes = meshSize(object->element).bytes();
+    if (slot != meshes_.end() && slot->second->version == object->version)
+      live += bytes;
+    else
+      needed += bytes;
+  }
+  needed += (instances_.size() * sizeof(SceneInstance) + lights_.size() * sizeof(SceneLight)) * 2;
+  if (arena_ && !grow && arena_->freeBytes() > needed + needed / 4) return true;
+  // A new, larger arena: every mesh is built again in it (their BVHs read the old one).
+  size_t bytes = std::max<size_t>(64u << 20, 2 * (live + needed));
+  if (grow && arena_) bytes = std::max(bytes, 2 * arena_->size());
+  for (auto it = meshes_.begin(); it != meshes_.end();) releaseMesh((it++)->first);
+  tables_ = nullptr;
+  arena_.reset();
+  try {
+    arena_ = std::make_unique<SceneArena>(bytes);
+  } catch (const std::exception& e) {
+    messages_.error(Module::Render, at, e.what());
+    return false;
+  }
+  return true;
 }
 
 const SceneLight* RenderScene::light(db::Tag instance) const {
-  for (const SceneLight& l : lights_)
+  for (const SceneLight& l : tables_->lights)
     if (l.instance == instance) return &l;
   return nullptr;
 }
@@ -278,7 +366,7 @@ bool RenderScene::walk(const db::Database& db, const db::StoredElement& group, c
       messages_.error(Module::Render, inst->element.location, "instance \"" + member + "\" has a singular transform");
       return false;
     }
-    si.mesh = meshFor(db, *item);
+    si.object = item->tag;
     si.lightList = list;
     if (list >= 0) instanceLightLists_.emplace(si.instance, list);
     instances_.push_back(si);
@@ -303,11 +391,39 @@ bool RenderScene::compile(const db::Database& db, const db::StoredElement& root)
     for (unsigned l : lightInstances_)
       if ((std::find(list.named.begin(), list.named.end(), l) != list.named.end()) != list.exclusive)
         list.resolved.push_back(l);
-  for (unsigned id = 0; id < instances_.size(); ++id) {
-    const SceneInstance& si = instances_[id];
-    if (!si.mesh->bvh) continue;
+  // Meshes: the reachable objects only, each once; unchanged ones are kept, others dropped.
+  std::vector<db::Tag> objects;
+  for (const SceneInstance& si : instances_) objects.push_back(si.object);
+  std::sort(objects.begin(), objects.end());
+  objects.erase(std::unique(objects.begin(), objects.end()), objects.end());
+  for (auto it = meshes_.begin(); it != meshes_.end();) {
+    db::Tag tag = (it++)->first;
+    if (!std::binary_search(objects.begin(), objects.end(), tag)) releaseMesh(tag);
+  }
+  // The estimate leaves room to spare; should the allocator still run out (fragmentation),
+  // everything moves once more to an arena twice the size.
+  bool placed = false;
+  for (int attempt = 0; attempt < 2 && !placed; ++attempt) {
+    if (!reserveArena(db, objects, attempt > 0, root.element.location)) return false;
+    placed = true;
+    for (SceneInstance& si : instances_) {
+      const db::StoredElement* object = db.get(si.object);
+      si.mesh = object ? meshFor(db, *object) : nullptr;
+      placed = placed && si.mesh;
+    }
+    placed = placed && publishTables(instances_, lights_);
+  }
+  if (!placed) {
+    messages_.error(Module::Render, root.element.location,
+                    "the render scene does not fit its shared memory (" + std::to_string(arena_->size() >> 20) + " MiB)");
+    return false;
+  }
+  for (unsigned id = 0; id < tables_->instances.size(); ++id) {
+    const SceneInstance& si = tables_->instances[id];
+    auto bvh = bvhs_.find(si.object);
+    if (bvh == bvhs_.end()) continue;
     RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
-    rtcSetGeometryInstancedScene(g, si.mesh->bvh);
+    rtcSetGeometryInstancedScene(g, bvh->second);
     // Our row-vector matrix, read column-major, is Embree's column-vector local-to-world.
     rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, si.localToWorld.data());
     rtcCommitGeometry(g);
@@ -315,6 +431,25 @@ bool RenderScene::compile(const db::Database& db, const db::StoredElement& root)
     rtcReleaseGeometry(g);
   }
   rtcCommitScene(top_);
+  instances_.clear();
+  lights_.clear();
+  return true;
+}
+
+bool RenderScene::publishTables(const std::vector<SceneInstance>& instances, const std::vector<SceneLight>& lights) {
+  if (!tables_) {
+    tables_ = arena_->create<SceneTables>();
+    if (!tables_) return false;
+    arena_->setRoot(tables_);
+  }
+  uint64_t compiles = tables_->compiles + 1;
+  if (!arena_->allocate(tables_->instances, instances.size()) || !arena_->allocate(tables_->lights, lights.size()) ||
+      !arena_->allocate(tables_->lightInstances, lightInstances_.size()))
+    return false;
+  std::copy(instances.begin(), instances.end(), tables_->instances.begin());
+  std::copy(lights.begin(), lights.end(), tables_->lights.begin());
+  std::copy(lightInstances_.begin(), lightInstances_.end(), tables_->lightInstances.begin());
+  tables_->compiles = compiles;
   return true;
 }
 

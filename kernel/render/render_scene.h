@@ -3,8 +3,10 @@
 // Embree BVH) per object however often it is instanced, and Embree instances on top.
 // An object whose version did not change keeps its mesh and BVH for the next render.
 //
-// Not yet: the mesh data lives in this process's heap, not in the shared-memory
-// arena the sandbox will need (docs/status.md).
+// Meshes, instances and lights live in a shared-memory arena (scene_arena.h) that a
+// sandboxed worker can map and read as they are; the BVHs are this process's own, built
+// over the arena's vertex and index arrays in place. Instance light lists are kept in this
+// process only.
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -18,17 +20,20 @@
 #include "db/database.h"
 #include "plugins/element_views.h"
 #include "render/camera_model.h"
+#include "render/scene_arena.h"
 
 namespace sandray::render {
 
+// One object's triangles, in the arena.
 struct Mesh {
-  std::vector<float> positions;     // x y z pad per vertex (Embree reads 16 bytes)
-  std::vector<float> normals;       // x y z per vertex, empty when the object has no `n`
-  std::vector<float> uvs;           // texture space 0: x y z per vertex, empty when absent
-  std::vector<uint32_t> indices;    // three per triangle
-  std::vector<db::Tag> materials;   // per triangle; 0: the instance's material
-  RTCScene bvh = nullptr;
-  uint64_t version = 0;
+  ArenaArray<float> positions;     // x y z pad per vertex, and one padding vertex (Embree reads 16 bytes)
+  ArenaArray<float> normals;       // x y z per vertex, empty when the object has no `n`
+  ArenaArray<float> uvs;           // texture space 0: x y z per vertex, empty when absent
+  ArenaArray<uint32_t> indices;    // three per triangle
+  ArenaArray<db::Tag> materials;   // per triangle; 0: the instance's material
+  uint64_t version = 0;            // the object's version it was built from
+  size_t vertices() const { return positions.empty() ? 0 : positions.size() / 4 - 1; }
+  size_t triangles() const { return indices.size() / 3; }
 };
 
 enum class LightKind { Point, Spot, Directional };
@@ -55,7 +60,16 @@ struct SceneInstance {
   char face = 0;                     // the instance's `face`: 'f', 'b', 'a'; 0 follows the options
   int lightList = -1;                // its `light` list (or an enclosing group instance's), or -1
   Matrix4 worldToLocal{}, localToWorld{};
-  const Mesh* mesh = nullptr;
+  db::Tag object = db::kNullTag;
+  boost::interprocess::offset_ptr<const Mesh> mesh;
+};
+
+// Where a process that maps the arena finds the scene (SceneArena::root()).
+struct SceneTables {
+  ArenaArray<SceneInstance> instances;  // index = the Embree instance id
+  ArenaArray<SceneLight> lights;
+  ArenaArray<uint32_t> lightInstances;  // the light instances, in scene order
+  uint64_t compiles = 0;                // how often the scene was compiled
 };
 
 class RenderScene {
@@ -70,15 +84,16 @@ class RenderScene {
   bool compile(const db::Database& db, const db::StoredElement& root);
 
   RTCScene top() const { return top_; }
-  const std::vector<SceneInstance>& instances() const { return instances_; }
+  const ArenaArray<SceneInstance>& instances() const { return tables_->instances; }
   const SceneLight* light(db::Tag instance) const;
-  const std::vector<SceneLight>& lights() const { return lights_; }
+  const ArenaArray<SceneLight>& lights() const { return tables_->lights; }
+  const SceneArena& arena() const { return *arena_; }
   // The light instances of the scene, in the order they were met.
   const std::vector<unsigned>& lightInstances() const { return lightInstances_; }
   // The light instances an instance's `light` list lets through; null without a list.
   const std::vector<unsigned>* instanceLights(db::Tag instance) const;
   size_t meshesBuilt() const { return meshesBuilt_; }  // during the last compile
-  size_t triangles() const;
+  size_t triangles() const;  // over the objects reachable in the last compile
 
  private:
   // An instance's `light ["exclusive"] [names]`, as written.
@@ -90,17 +105,25 @@ class RenderScene {
   bool walk(const db::Database& db, const db::StoredElement& group, const Matrix4& worldToGroup, int lightList,
             int depth);
   int lightListOf(const db::Database& db, const mi::Element& instance, int inherited);
+  // Makes sure the arena holds what the meshes to build need, moving to a larger one (and
+  // so rebuilding every mesh) when it does not, or when `grow` says so. False after reporting.
+  bool reserveArena(const db::Database& db, const std::vector<db::Tag>& objects, bool grow, const SourceLocation& at);
   const Mesh* meshFor(const db::Database& db, const db::StoredElement& object);
+  void releaseMesh(db::Tag object);
   void addLight(const db::StoredElement& instance, const db::StoredElement& light, const Matrix4& worldToLocal);
   bool buildMesh(const db::Database& db, const mi::Element& object, Mesh& mesh);
+  bool publishTables(const std::vector<SceneInstance>& instances, const std::vector<SceneLight>& lights);
 
   Messages& messages_;
   plugins::ElementViews& views_;
   RTCDevice device_;
   RTCScene top_ = nullptr;
-  std::map<db::Tag, std::unique_ptr<Mesh>> meshes_;
-  std::vector<SceneInstance> instances_;
-  std::vector<SceneLight> lights_;
+  std::unique_ptr<SceneArena> arena_;
+  SceneTables* tables_ = nullptr;            // in the arena
+  std::map<db::Tag, Mesh*> meshes_;          // in the arena, by object
+  std::map<db::Tag, RTCScene> bvhs_;         // this process's BVH of each mesh
+  std::vector<SceneInstance> instances_;     // while compiling
+  std::vector<SceneLight> lights_;           // while compiling
   std::vector<unsigned> lightInstances_;
   std::vector<LightList> lightLists_;
   std::map<db::Tag, int> instanceLightLists_;  // instance tag -> index into lightLists_

@@ -67,6 +67,8 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   void setOverrides(const RenderOverrides& o) { overrides_ = o; }
   const ImageBuffer& image() const { return image_; }
   const RenderStatistics& statistics() const { return stats_; }
+  // The compiled scene of the last render (null before the first).
+  const RenderScene* scene() const { return scene_.get(); }
 
  private:
   // plugins::RenderServices, for the mi_* calls of shaders during the render.
