@@ -8,5 +8,11 @@ target_link_libraries(bench_calls PRIVATE sandray::session sandray::warnings)
 sandray_exports_shader_api(bench_calls)
 
 add_executable(bench_render render/bench_render.cpp)
+target_include_directories(bench_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bench_render PRIVATE sandray::renderer embree sandray::warnings)
 sandray_exports_shader_api(bench_render)
+
+add_executable(bench_incremental incremental/bench_incremental.cpp)
+target_include_directories(bench_incremental PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bench_incremental PRIVATE sandray::renderer sandray::warnings)
+sandray_exports_shader_api(bench_incremental)

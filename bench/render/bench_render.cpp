@@ -13,68 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "common/bench_scene.h"
 #include "cmd/session.h"
 #include "render/camera_model.h"
 #include "render/renderer.h"
-
-namespace {
-
-class QuietSink final : public sandray::DiagnosticSink {
- public:
-  void report(const sandray::Diagnostic& d) override {
-    if (d.severity <= sandray::Severity::Error) std::fprintf(stderr, "%s\n", d.text.c_str());
-  }
-};
-
-// An n x n grid of quads (2 n^2 triangles) on [-4, 4]^2 at z = 0, gently waved.
-struct Grid {
-  int n;
-  std::vector<float> xyz;  // 3 per vertex
-  std::vector<uint32_t> tri;
-  explicit Grid(int cells) : n(cells) {
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) {
-        float x = -4 + 8.0f * i / n, y = -4 + 8.0f * j / n;
-        xyz.insert(xyz.end(), {x, y, 0.1f * std::sin(3 * x) * std::cos(2 * y)});
-      }
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        uint32_t a = j * (n + 1) + i;
-        tri.insert(tri.end(), {a, a + 1, a + n + 2, a, a + n + 2, a + uint32_t(n) + 1});
-      }
-  }
-  std::string asTrilist() const {
-    std::string s = "object \"grid\"\n  trilist vertex " + std::to_string(xyz.size() / 3) + " p triangle " +
-                    std::to_string(tri.size() / 3) + "\n";
-    char buf[96];
-    for (size_t v = 0; v < xyz.size(); v += 3) {
-      std::snprintf(buf, sizeof buf, "%.7g %.7g %.7g\n", xyz[v], xyz[v + 1], xyz[v + 2]);
-      s += buf;
-    }
-    for (size_t t = 0; t < tri.size(); t += 3) {
-      std::snprintf(buf, sizeof buf, "0 %u %u %u\n", tri[t], tri[t + 1], tri[t + 2]);
-      s += buf;
-    }
-    return s + "  end trilist\nend object\n";
-  }
-};
-
-// Resident and peak memory of this process, in MiB.
-double residentMB() {
-  long pages = 0, resident = 0;
-  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
-    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
-    std::fclose(f);
-  }
-  return double(resident) * double(sysconf(_SC_PAGESIZE)) / 1048576.0;
-}
-double peakMB() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_maxrss / 1024.0;  // KiB on Linux
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -83,7 +25,7 @@ int main(int argc, char** argv) {
   }
   int cells = argc > 2 ? std::atoi(argv[2]) : 707;  // 2 * 707^2 = 999,698 triangles
   const int width = 1920, height = 1080;
-  Grid grid(cells);
+  bench::Grid grid(cells);
   const char* camera = "0.9 0 0 0  0 0.9 0 0  0 0 1 0  0 0 -6 1";  // world-to-camera
   std::string scene =
       "link \"bench_shaders.so\"\n"
@@ -96,8 +38,8 @@ int main(int argc, char** argv) {
       "material \"m\" \"b_lambert\" (\"diffuse\" 0.8 0.8 0.8, \"lights\" [\"l_i\"]) end material\n" +
       grid.asTrilist() + "instance \"g\" \"grid\" material \"m\" end instance\n"
       "instgroup \"root\" \"cam_i\" \"l_i\" \"g\" end instgroup\n";
-  const double baselineMB = residentMB();  // the generated text is already here; sandray is not
-  QuietSink sink;
+  const double baselineMB = bench::residentMB();  // the generated text is already here; sandray is not
+  bench::QuietSink sink;
   sandray::SessionOptions options;
   options.libraryPaths = {argv[1]};
   sandray::Session session(sink, options);
@@ -112,7 +54,7 @@ int main(int argc, char** argv) {
   session.parseText("render \"root\" \"cam_i\" \"opt\"\n", "again.mi");
   double twoThreads = renderer.statistics().renderSeconds;
   // Everything sandray added for the scene at its peak: parsed arrays, mesh, BVH, image, samples.
-  const double sandrayPeakMB = peakMB() - baselineMB;
+  const double sandrayPeakMB = bench::peakMB() - baselineMB;
 
   // The bare loop: same geometry, same eye rays, a shadow ray from every hit to the light.
   RTCDevice device = rtcNewDevice(nullptr);
