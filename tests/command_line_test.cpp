@@ -48,6 +48,18 @@ TEST(CommandLine, RenderOverrides) {
   EXPECT_EQ(last.samples, (std::vector<int>{-1, 2}));
   EXPECT_EQ(last.resolution, (std::vector<int>{8, 6}));
   EXPECT_EQ(last.files, (std::vector<std::string>{"a.mi", "b.mi"}));
+  CommandLine sampling;
+  ASSERT_TRUE(parse({"a.mi", "-contrast", "0.05", "0.05", "0.1", "b.mi", "-filter", "gauss", "2", "c.mi", "d.mi"}, sampling,
+                    problem))
+      << problem;
+  EXPECT_EQ(sampling.contrast, (std::vector<float>{0.05f, 0.05f, 0.1f}));
+  EXPECT_EQ(sampling.filter, (std::vector<std::string>{"gauss", "2"}));
+  EXPECT_EQ(sampling.files, (std::vector<std::string>{"a.mi", "b.mi", "c.mi", "d.mi"}));
+  CommandLine badFilter, badContrast;
+  EXPECT_FALSE(parse({"-filter", "sinc"}, badFilter, problem));
+  EXPECT_EQ(problem, "-filter takes box, triangle, gauss, mitchell or lanczos, then an optional width and height above 0");
+  EXPECT_FALSE(parse({"-contrast", "0.1", "0.1"}, badContrast, problem));
+  EXPECT_EQ(problem, "-contrast takes three or four numbers of at least 0: r g b [a]");
   CommandLine bad;
   EXPECT_FALSE(parse({"-trace_depth", "1", "2"}, bad, problem));
   EXPECT_EQ(problem, "-trace_depth takes three depths: reflection, refraction and their sum");

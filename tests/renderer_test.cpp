@@ -197,6 +197,44 @@ TEST(Renderer, LightListsAndLightQueries) {
   }
 }
 
+// -contrast and -filter win over the options: a contrast of 1 refines nothing (only the
+// corners of the 4x4-pixel cells are traced), and a triangle filter blends the pixels beside
+// the edge at x = 8 that the options' box filter keeps apart.
+std::vector<float> renderHalfPlane(const std::string& options, const render::RenderOverrides& overrides,
+                                   uint64_t* eyeRays) {
+  RenderSession session;
+  session.renderer.setOverrides(overrides);
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" " + options + " end options\n"
+                   "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16 end camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+                   "material \"m\" \"t_const\" (\"value\" 1 1 1 1) end material\n"
+                   "object \"half\" group 0 -9 0 9 -9 0 9 9 0 0 9 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "instance \"h\" \"half\" material \"m\" end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"h\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n");
+  EXPECT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  if (eyeRays) *eyeRays = session.renderer.statistics().eyeRays;
+  return session.renderer.image().pixels;
+}
+
+TEST(Renderer, ContrastAndFilterOverridesWinOverTheOptions) {
+  render::RenderOverrides contrast;
+  contrast.contrast = true;
+  for (float& c : contrast.contrastValues) c = 1;
+  uint64_t eyeRays = 0;
+  renderHalfPlane("samples -2 0 contrast 0.1 0.1 0.1 0.1", contrast, &eyeRays);
+  EXPECT_EQ(eyeRays, 5u * 5u);
+  render::RenderOverrides filter;
+  filter.filterName = "triangle";
+  filter.filterWidth = filter.filterHeight = 3;
+  std::vector<float> box = renderHalfPlane("samples 0 0 filter box", {}, nullptr);
+  std::vector<float> triangle = renderHalfPlane("samples 0 0 filter box", filter, nullptr);
+  EXPECT_FLOAT_EQ(box[(8 * 16 + 7) * 4], 0.0f);
+  EXPECT_GT(triangle[(8 * 16 + 7) * 4], 0.0f);
+  EXPECT_LT(triangle[(8 * 16 + 7) * 4], 0.5f);
+}
+
 TEST(Renderer, CameraOutputsAreWritten) {
   std::string path = "/tmp/sandray_render_" + std::to_string(::getpid()) + ".exr";
   RenderSession session;

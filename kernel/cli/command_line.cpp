@@ -1,6 +1,9 @@
 #include "cli/command_line.h"
 
 #include <boost/program_options.hpp>
+#include <algorithm>
+#include <cstdlib>
+#include <iterator>
 #include <sstream>
 
 namespace po = boost::program_options;
@@ -24,11 +27,46 @@ bool parseVerbosity(const std::string& v, int& level) {
   return false;
 }
 
-// A list of numbers that takes at most `count` tokens, so that a scene file after
-// `-samples 0 2` stays a scene file (plain multitoken values swallow it).
-class UpTo final : public po::typed_value<std::vector<int>> {
+bool isNumber(const std::string& token) {
+  char* end = nullptr;
+  std::strtod(token.c_str(), &end);
+  return !token.empty() && end && *end == 0;
+}
+
+// Keeps `tokens[0, first)` and the numbers after them (up to `count` tokens in all);
+// returns what follows, which was never the option's.
+std::vector<std::string> keepNumbers(std::vector<std::string>& tokens, size_t first, size_t count) {
+  size_t keep = std::min(first, tokens.size());
+  while (keep < tokens.size() && keep < count && isNumber(tokens[keep])) ++keep;
+  std::vector<std::string> rest(tokens.begin() + ptrdiff_t(keep), tokens.end());
+  tokens.resize(keep);
+  return rest;
+}
+
+// Sorts `files` by where each first appears on the command line.
+void inArgumentOrder(std::vector<std::string>& files, int argc, const char* const* argv) {
+  std::vector<bool> used(size_t(std::max(argc, 0)), false);
+  std::vector<std::pair<int, std::string>> placed;
+  for (const std::string& f : files) {
+    int at = argc;
+    for (int i = 1; i < argc; ++i)
+      if (!used[size_t(i)] && f == argv[i]) {
+        used[size_t(i)] = true;
+        at = i;
+        break;
+      }
+    placed.emplace_back(at, f);
+  }
+  std::stable_sort(placed.begin(), placed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (size_t i = 0; i < files.size(); ++i) files[i] = placed[i].second;
+}
+
+// A list that takes at most `count` tokens, so that a scene file after `-samples 0 2`
+// stays a scene file (plain multitoken values swallow it).
+template <class T>
+class UpTo final : public po::typed_value<std::vector<T>> {
  public:
-  UpTo(std::vector<int>* store, unsigned count) : po::typed_value<std::vector<int>>(store), count_(count) {}
+  UpTo(std::vector<T>* store, unsigned count) : po::typed_value<std::vector<T>>(store), count_(count) {}
   unsigned min_tokens() const override { return 1; }
   unsigned max_tokens() const override { return count_; }
 
@@ -44,7 +82,7 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
       "Reads .mi scene files (stdin when none is given) and runs their commands.\n"
       "Options may be abbreviated to any unambiguous prefix (-verb 5).\n\noptions");
   std::string verbose;
-  std::vector<std::string> includeLong, libraryLong;
+  std::vector<std::string> includeLong, libraryLong, contrastTokens;
   desc.add_options()
       ("verbose", po::value<std::string>(&verbose), "message level: on (5), off (2) or 0..7; overrides the scene")
       ("v", po::value<std::string>(&verbose), "same as -verbose")
@@ -53,9 +91,11 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
       ("L", po::value<std::vector<std::string>>(&out.libraryPaths)->composing(), "add a folder where `link` looks for shader libraries")
       ("library_path", po::value<std::vector<std::string>>(&libraryLong)->composing(), "same as -L")
       ("echo", po::value<std::string>(&out.echoFile), "write the scene back as canonical .mi to this file (- for stdout)")
-      ("resolution", new UpTo(&out.resolution, 2), "image width and height, over the camera's")
-      ("samples", new UpTo(&out.samples, 2), "minimum and maximum sampling level, over the options'")
-      ("trace_depth", new UpTo(&out.traceDepth, 3), "reflection, refraction and sum trace depth")
+      ("resolution", new UpTo<int>(&out.resolution, 2), "image width and height, over the camera's")
+      ("samples", new UpTo<int>(&out.samples, 2), "minimum and maximum sampling level, over the options'")
+      ("contrast", new UpTo<std::string>(&contrastTokens, 4), "the contrast r g b [a] that adaptive sampling refines at, over the options'")
+      ("filter", new UpTo<std::string>(&out.filter, 3), "the pixel filter: box, triangle, gauss, mitchell or lanczos [width [height]]")
+      ("trace_depth", new UpTo<int>(&out.traceDepth, 3), "reflection, refraction and sum trace depth")
       ("file_name", po::value<std::string>(&out.outputPath), "write the image here instead of the camera's outputs")
       ("o", po::value<std::string>(&out.outputPath), "same as -file_name")
       ("file_type", po::value<std::string>(&out.outputType), "the image file type for -file_name (exr, tif, png, ...)")
@@ -86,6 +126,16 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
     problem = e.what();
     return false;
   }
+  // Options whose last numbers are optional may have taken scene files after them: those
+  // go back to the files, in the order they were given.
+  std::vector<std::string> returned = keepNumbers(contrastTokens, 0, 4);
+  for (const std::string& c : contrastTokens) out.contrast.push_back(std::strtof(c.c_str(), nullptr));
+  std::vector<std::string> afterFilter = keepNumbers(out.filter, 1, 3);
+  returned.insert(returned.end(), afterFilter.begin(), afterFilter.end());
+  if (!returned.empty()) {
+    out.files.insert(out.files.end(), returned.begin(), returned.end());
+    inArgumentOrder(out.files, argc, argv);
+  }
   out.includePaths.insert(out.includePaths.end(), includeLong.begin(), includeLong.end());
   out.libraryPaths.insert(out.libraryPaths.end(), libraryLong.begin(), libraryLong.end());
   for (const std::string& f : out.files) {
@@ -101,6 +151,21 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
   if (!out.samples.empty() && out.samples.size() != 2) {
     problem = "-samples takes a minimum and a maximum level";
     return false;
+  }
+  if (!contrastTokens.empty() &&
+      (out.contrast.size() < 3 || std::any_of(out.contrast.begin(), out.contrast.end(), [](float c) { return !(c >= 0); }))) {
+    problem = "-contrast takes three or four numbers of at least 0: r g b [a]";
+    return false;
+  }
+  if (!out.filter.empty()) {
+    static const char* const kFilters[] = {"box", "triangle", "gauss", "mitchell", "lanczos"};
+    bool known = std::find(std::begin(kFilters), std::end(kFilters), out.filter[0]) != std::end(kFilters);
+    bool sizes = true;
+    for (size_t i = 1; i < out.filter.size(); ++i) sizes = sizes && std::strtod(out.filter[i].c_str(), nullptr) > 0;
+    if (!known || !sizes) {
+      problem = "-filter takes box, triangle, gauss, mitchell or lanczos, then an optional width and height above 0";
+      return false;
+    }
   }
   if (!out.traceDepth.empty() && out.traceDepth.size() != 3) {
     problem = "-trace_depth takes three depths: reflection, refraction and their sum";

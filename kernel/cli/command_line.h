@@ -15,6 +15,8 @@ struct CommandLine {
   bool allowSystem = false;
   int threads = 0;  // -threads: render threads, 0 = every core
   std::vector<int> resolution, samples, traceDepth;  // -resolution x y, -samples min max, -trace_depth r r s
+  std::vector<float> contrast;                       // -contrast r g b [a]
+  std::vector<std::string> filter;                   // -filter type [width [height]]
   std::string outputPath, outputType;              // -o / -file_name, -file_type
   bool help = false;
   bool version = false;

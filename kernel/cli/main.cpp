@@ -53,6 +53,15 @@ int main(int argc, char** argv) {
       overrides.minSamples = cl.samples[0];
       overrides.maxSamples = cl.samples[1];
     }
+    if (cl.contrast.size() >= 3) {
+      overrides.contrast = true;
+      for (size_t k = 0; k < 4; ++k) overrides.contrastValues[k] = k < cl.contrast.size() ? cl.contrast[k] : 0.1f;
+    }
+    if (!cl.filter.empty()) {
+      overrides.filterName = cl.filter[0];
+      if (cl.filter.size() > 1) overrides.filterWidth = overrides.filterHeight = std::stof(cl.filter[1]);
+      if (cl.filter.size() > 2) overrides.filterHeight = std::stof(cl.filter[2]);
+    }
     if (cl.traceDepth.size() == 3) {
       overrides.traceDepth = true;
       overrides.reflectionDepth = cl.traceDepth[0];

@@ -215,6 +215,9 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
     opt->min_samples = overrides_.minSamples;
     opt->max_samples = overrides_.maxSamples;
   }
+  if (overrides_.contrast)
+    opt->contrast = miColor{overrides_.contrastValues[0], overrides_.contrastValues[1], overrides_.contrastValues[2],
+                            overrides_.contrastValues[3]};
   if (overrides_.traceDepth) {
     opt->reflection_depth = overrides_.reflectionDepth;
     opt->refraction_depth = overrides_.refractionDepth;
@@ -303,7 +306,11 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
                          " is outside sandray's range " + std::to_string(kMinSampleLevel) + " .. " +
                          std::to_string(kMaxSampleLevel) + " (256 samples per pixel): clamped");
   // The pixel filter: `filter type [width [height]]`, mental ray's default widths.
-  if (const mi::Statement* f = find(options.element, "filter"); f && !f->args.empty()) {
+  if (!overrides_.filterName.empty()) {
+    sampling.filter = PixelFilter::named(overrides_.filterName, nullptr);
+    if (overrides_.filterWidth > 0) sampling.filter.width = overrides_.filterWidth;
+    if (overrides_.filterHeight > 0) sampling.filter.height = overrides_.filterHeight;
+  } else if (const mi::Statement* f = find(options.element, "filter"); f && !f->args.empty()) {
     bool known = false;
     sampling.filter = PixelFilter::named(f->args[0].text, &known);
     if (f->args.size() > 1) sampling.filter.width = sampling.filter.height = static_cast<float>(f->args[1].number);

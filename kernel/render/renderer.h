@@ -43,6 +43,10 @@ struct RenderOverrides {
   int xResolution = 0, yResolution = 0;  // -resolution
   bool samples = false;                  // -samples min max
   int minSamples = 0, maxSamples = 0;
+  bool contrast = false;                 // -contrast r g b [a] (a missing alpha is mental ray's 0.1)
+  float contrastValues[4] = {0, 0, 0, 0};
+  std::string filterName;                // -filter type [width [height]]; empty: the options'
+  float filterWidth = 0, filterHeight = 0;  // 0: the filter's default
   bool traceDepth = false;               // -trace_depth reflect refract sum
   int reflectionDepth = 0, refractionDepth = 0, traceDepthSum = 0;
   std::string outputPath;                // -o / -file_name: replaces the camera's outputs
