@@ -18,11 +18,12 @@ namespace {
 class FunctionSource : public SampleSource {
  public:
   explicit FunctionSource(std::function<float(float, float)> f) : f_(std::move(f)) {}
-  bool sample(float x, float y, float rgba[4]) override {
+  bool sample(float x, float y, float values[]) override {
     ++count;
     float v = f_(x, y);
-    rgba[0] = rgba[1] = rgba[2] = v;
-    rgba[3] = 1;
+    values[0] = values[1] = values[2] = v;
+    values[3] = 1;
+    values[4] = 1 + x;  // a depth that grows to the right
     return true;
   }
   std::atomic<uint64_t> count{0};
@@ -36,7 +37,7 @@ constexpr int kSize = 32;
 std::vector<float> render(const SamplingSettings& s, SampleSource& source, int threads = 2) {
   std::vector<float> pixels(size_t(kSize) * kSize * 4, -1.0f);
   tbb::task_arena arena(threads);
-  arena.execute([&] { sampleImage(s, source, pixels.data(), kSize, nullptr); });
+  arena.execute([&] { sampleImage(s, source, pixels.data(), nullptr, kSize, nullptr); });
   return pixels;
 }
 
@@ -58,6 +59,17 @@ float coverage(int px, int py) {
   for (int j = 0; j < 256; ++j)
     for (int i = 0; i < 256; ++i) in += edge(px + (i + 0.5f) / 256, py + (j + 0.5f) / 256) > 0 ? 1 : 0;
   return in / 65536.0f;
+}
+
+// A pixel's depth is its nearest own sample, not a filtered blend.
+TEST(ImageSampler, DepthIsTheNearestSampleOfThePixel) {
+  FunctionSource source([](float, float) { return 0.0f; });
+  SamplingSettings s = settings(2, 2);
+  s.filter = PixelFilter::named("gauss", nullptr);
+  std::vector<float> pixels(size_t(kSize) * kSize * 4), depth(size_t(kSize) * kSize, -1.0f);
+  tbb::task_arena arena(2);
+  arena.execute([&] { sampleImage(s, source, pixels.data(), depth.data(), kSize, nullptr); });
+  for (int x = 0; x < kSize; ++x) ASSERT_FLOAT_EQ(depth[size_t(5) * kSize + x], 1 + x + 0.125f) << x;
 }
 
 TEST(ImageSampler, OneSamplePerPixelAtTheCentre) {

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <OpenImageIO/imageio.h>
+
 #include "render/image_writer.h"
 #include "render/renderer.h"
 #include "test_support.h"
@@ -233,6 +235,37 @@ TEST(Renderer, ContrastAndFilterOverridesWinOverTheOptions) {
   EXPECT_FLOAT_EQ(box[(8 * 16 + 7) * 4], 0.0f);
   EXPECT_GT(triangle[(8 * 16 + 7) * 4], 0.0f);
   EXPECT_LT(triangle[(8 * 16 + 7) * 4], 0.5f);
+}
+
+// The `z` output: depth along the view axis, so a plane facing a perspective camera 5 units
+// away has depth 5 in every pixel that sees it (whatever the ray's angle), 0 elsewhere.
+TEST(Renderer, DepthOutputHoldsTheViewAxisDistance) {
+  std::string path = "/tmp/sandray_depth_" + std::to_string(::getpid()) + ".exr";
+  RenderRun r(false);
+  r.run.text("incremental camera \"cam\" focal 1 aperture 2 aspect 1 resolution 16 16 output \"z\" \"exr\" \"" + path +
+             "\" end camera\nrender \"root\" \"cam_i\" \"opt\"\n", "z.mi");
+  ASSERT_TRUE(r.run.errors().empty()) << r.run.errors().front();
+  const render::ImageBuffer& z = r.renderer.depth();
+  int seen = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) {
+      float alpha = r.pixel(x, y)[3], depth = z.pixels[size_t(y) * 16 + x];
+      if (alpha > 0) {
+        ++seen;
+        EXPECT_NEAR(depth, 5.0f, 1e-5) << x << "," << y;
+      } else {
+        EXPECT_EQ(depth, 0.0f) << x << "," << y;
+      }
+    }
+  EXPECT_GT(seen, 0);
+  auto in = OIIO::ImageInput::open(path);
+  ASSERT_TRUE(in) << OIIO::geterror();
+  EXPECT_EQ(in->spec().nchannels, 1);
+  std::vector<float> file(16 * 16);
+  in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, file.data());
+  in->close();
+  EXPECT_NEAR(file[size_t(15 - 8) * 16 + 8], 5.0f, 1e-5);  // the file's first row is the top
+  std::remove(path.c_str());
 }
 
 TEST(Renderer, CameraOutputsAreWritten) {

@@ -89,6 +89,8 @@ Ray CameraModel::primaryRay(float rasterX, float rasterY) const {
   return r;
 }
 
+Vec3 CameraModel::viewAxis() const { return normalized(transformVector(cameraToWorld_, Vec3{0, 0, -1})); }
+
 bool CameraModel::inWindow(int px, int py) const {
   return px >= s_.windowXl && px < s_.windowXh && py >= s_.windowYl && py < s_.windowYh;
 }

@@ -44,6 +44,8 @@ class CameraModel {
 
   // The eye ray through raster position (x, y), in world space.
   Ray primaryRay(float rasterX, float rasterY) const;
+  // The direction the camera looks in (camera space -Z), in world space, unit length.
+  Vec3 viewAxis() const;
   // Whether pixel (px, py) lies inside the camera's window.
   bool inWindow(int px, int py) const;
   const CameraSettings& settings() const { return s_; }

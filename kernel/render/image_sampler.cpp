@@ -25,19 +25,19 @@ int log2Of(int power) {
 class LatticeRows {
  public:
   explicit LatticeRows(int width) : width_(width) {}
-  float* color(int i, int j) { return &colors_[(size_t(j - base_) * width_ + i) * 4]; }
+  float* color(int i, int j) { return &colors_[(size_t(j - base_) * width_ + i) * kSampleValues]; }
   uint8_t& state(int i, int j) { return states_[size_t(j - base_) * width_ + i]; }
   void extendTo(int lastRow) {
     int rows = lastRow - base_ + 1;
     if (rows <= rows_) return;
     rows_ = rows;
-    colors_.resize(size_t(rows_) * width_ * 4, 0.0f);
+    colors_.resize(size_t(rows_) * width_ * kSampleValues, 0.0f);
     states_.resize(size_t(rows_) * width_, kEmpty);
   }
   void dropBelow(int row) {
     int drop = std::min(row - base_, rows_);
     if (drop <= 0) return;
-    colors_.erase(colors_.begin(), colors_.begin() + ptrdiff_t(drop) * width_ * 4);
+    colors_.erase(colors_.begin(), colors_.begin() + ptrdiff_t(drop) * width_ * kSampleValues);
     states_.erase(states_.begin(), states_.begin() + ptrdiff_t(drop) * width_);
     base_ += drop;
     rows_ -= drop;
@@ -69,7 +69,7 @@ class AdaptiveSampler {
     lattice_ = LatticeRows(nx_);
   }
 
-  uint64_t run(float* pixels, int imageWidth, ProgressBar* progress) {
+  uint64_t run(float* pixels, float* depth, int imageWidth, ProgressBar* progress) {
     if (windowX_ == 0 || windowY_ == 0) return 0;
     filterTaps(settings_.filter.width, tapsX_, firstTapX_);
     filterTaps(settings_.filter.height, tapsY_, firstTapY_);
@@ -96,7 +96,7 @@ class AdaptiveSampler {
       int readyRows = nextPixelRow;
       while (readyRows < pixelRows && lastRowFor(readyRows) <= finalRow) ++readyRows;
       tbb::parallel_for(nextPixelRow, readyRows, [&](int p) {
-        filterRow(p, pixels, imageWidth);
+        filterRow(p, pixels, depth, imageWidth);
         if (progress) progress->advance();
       });
       nextPixelRow = readyRows;
@@ -120,7 +120,7 @@ class AdaptiveSampler {
 
   // Traces the points of `batch` (`pairs` lattice i j pairs) not traced yet, together.
   void trace(const int* batch, size_t pairs, uint64_t& taken) {
-    thread_local std::vector<float> xy, rgba;
+    thread_local std::vector<float> xy, values;
     thread_local std::vector<uint8_t> answered;
     thread_local std::vector<int> todo;
     todo.clear();
@@ -141,15 +141,15 @@ class AdaptiveSampler {
     }
     int count = int(todo.size() / 2);
     if (count == 0) return;
-    rgba.assign(size_t(count) * 4, 0.0f);
+    values.assign(size_t(count) * kSampleValues, 0.0f);
     answered.assign(size_t(count), 0);
-    source_.sampleMany(count, xy.data(), rgba.data(), answered.data());
+    source_.sampleMany(count, xy.data(), values.data(), answered.data());
     for (int k = 0; k < count; ++k) {
       float* c = lattice_.color(todo[2 * k], todo[2 * k + 1]);
       if (answered[k])
-        std::copy_n(&rgba[size_t(k) * 4], 4, c);
+        std::copy_n(&values[size_t(k) * kSampleValues], kSampleValues, c);
       else
-        std::fill_n(c, 4, 0.0f);
+        std::fill_n(c, kSampleValues, 0.0f);
     }
     taken += uint64_t(count);
   }
@@ -200,24 +200,24 @@ class AdaptiveSampler {
   void fill(int i0, int j0, int s) {
     if (s == 1) return;
     const uint8_t mark = static_cast<uint8_t>(kInterpolated + log2Of(s));
-    float c00[4], c10[4], c01[4], c11[4];
-    std::copy_n(lattice_.color(i0, j0), 4, c00);
-    std::copy_n(lattice_.color(i0 + s, j0), 4, c10);
-    std::copy_n(lattice_.color(i0, j0 + s), 4, c01);
-    std::copy_n(lattice_.color(i0 + s, j0 + s), 4, c11);
+    float c00[kSampleValues], c10[kSampleValues], c01[kSampleValues], c11[kSampleValues];
+    std::copy_n(lattice_.color(i0, j0), kSampleValues, c00);
+    std::copy_n(lattice_.color(i0 + s, j0), kSampleValues, c10);
+    std::copy_n(lattice_.color(i0, j0 + s), kSampleValues, c01);
+    std::copy_n(lattice_.color(i0 + s, j0 + s), kSampleValues, c11);
     for (int j = j0; j <= j0 + s; ++j)
       for (int i = i0; i <= i0 + s; ++i) {
         uint8_t& state = lattice_.state(i, j);
         if (state == kTraced || (state != kEmpty && state <= mark)) continue;
         float t = float(i - i0) / s, u = float(j - j0) / s;
         float* c = lattice_.color(i, j);
-        for (int k = 0; k < 4; ++k)
+        for (int k = 0; k < kSampleValues; ++k)
           c[k] = (1 - t) * (1 - u) * c00[k] + t * (1 - u) * c10[k] + (1 - t) * u * c01[k] + t * u * c11[k];
         state = mark;
       }
   }
 
-  void filterRow(int p, float* pixels, int imageWidth) {
+  void filterRow(int p, float* pixels, float* depth, int imageWidth) {
     int width = settings_.x1 - settings_.x0;
     for (int px = 0; px < width; ++px) {
       double sum[4] = {0, 0, 0, 0}, weights = 0;
@@ -234,10 +234,23 @@ class AdaptiveSampler {
           weights += w;
         }
       }
-      float* out = &pixels[(size_t(settings_.y0 + p) * imageWidth + settings_.x0 + px) * 4];
+      const size_t pixel = size_t(settings_.y0 + p) * imageWidth + settings_.x0 + px;
+      float* out = &pixels[pixel * 4];
       const float* own = lattice_.color(px * side_ + side_ / 2, p * side_ + side_ / 2);
       for (int k = 0; k < 4; ++k) out[k] = std::fabs(weights) > 1e-12 ? static_cast<float>(sum[k] / weights) : own[k];
+      if (depth) depth[pixel] = nearestDepth(px, p);
     }
+  }
+
+  // The nearest depth among the pixel's own lattice points; 0 when none of them hit anything.
+  float nearestDepth(int px, int p) {
+    float nearest = 0;
+    for (int j = p * side_; j < std::min((p + 1) * side_, windowY_); ++j)
+      for (int i = px * side_; i < std::min((px + 1) * side_, windowX_); ++i) {
+        float z = lattice_.color(i, j)[4];
+        if (z > 0 && (nearest == 0 || z < nearest)) nearest = z;
+      }
+    return nearest;
   }
 
   const SamplingSettings& settings_;
@@ -256,14 +269,14 @@ class AdaptiveSampler {
 
 }  // namespace
 
-void SampleSource::sampleMany(int count, const float* xy, float* rgba, uint8_t* answered) {
-  for (int k = 0; k < count; ++k) answered[k] = sample(xy[2 * k], xy[2 * k + 1], rgba + 4 * k) ? 1 : 0;
+void SampleSource::sampleMany(int count, const float* xy, float* values, uint8_t* answered) {
+  for (int k = 0; k < count; ++k) answered[k] = sample(xy[2 * k], xy[2 * k + 1], values + kSampleValues * k) ? 1 : 0;
 }
 
-uint64_t sampleImage(const SamplingSettings& settings, SampleSource& source, float* pixels, int imageWidth,
-                     ProgressBar* progress) {
+uint64_t sampleImage(const SamplingSettings& settings, SampleSource& source, float* pixels, float* depth,
+                     int imageWidth, ProgressBar* progress) {
   AdaptiveSampler sampler(settings, source);
-  return sampler.run(pixels, imageWidth, progress);
+  return sampler.run(pixels, depth, imageWidth, progress);
 }
 
 }  // namespace sandray::render

@@ -11,6 +11,9 @@
 // cells are worked on is fixed (cell rows of even index, then odd, band by band): the image
 // does not depend on the number of threads. Only a band of lattice rows is held at a
 // time, plus the filter's reach, so memory grows with the width, not the image.
+//
+// Each sample also carries a depth (0: nothing hit). A pixel's depth is the nearest of
+// its own samples, unfiltered, as mental ray's depth buffer keeps the frontmost object.
 #pragma once
 
 #include <cstdint>
@@ -28,26 +31,31 @@ struct SamplingSettings {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;      // the window: pixels [x0, x1) x [y0, y1)
 };
 
+// A sample: r g b a, then the depth along the camera's view axis (0 where nothing is hit).
+constexpr int kSampleValues = 5;
+
 // Levels are clamped to this range: level 4 is 256 samples per pixel.
 constexpr int kMinSampleLevel = -6, kMaxSampleLevel = 4;
 
 class SampleSource {
  public:
   virtual ~SampleSource() = default;
-  // The colour through raster position (x, y), rgba; false for nothing (black, alpha 0).
-  // Called from several threads at once.
-  virtual bool sample(float x, float y, float rgba[4]) = 0;
-  // Several positions at once (x y pairs), colours into `rgba` (4 each), `answered` 1 or 0
-  // each. The default calls sample() for each; a source may trace them together.
-  virtual void sampleMany(int count, const float* xy, float* rgba, uint8_t* answered);
+  // What is seen through raster position (x, y): rgba and the depth (kSampleValues
+  // floats); false for nothing (black, alpha 0, depth 0). Called from several threads at once.
+  virtual bool sample(float x, float y, float values[]) = 0;
+  // Several positions at once (x y pairs), kSampleValues floats each into `values`,
+  // `answered` 1 or 0 each. The default calls sample() for each; a source may trace them
+  // together.
+  virtual void sampleMany(int count, const float* xy, float* values, uint8_t* answered);
   // Called on a render thread after each row of cells it sampled.
   virtual void batchDone() {}
 };
 
 // Renders the window into `pixels` (imageWidth x rows, rgba floats, row-major; pixels
-// outside the window are left alone). Runs on the calling TBB arena. Returns the number
-// of samples taken. `progress` advances once per pixel row; it may be null.
-uint64_t sampleImage(const SamplingSettings& settings, SampleSource& source, float* pixels, int imageWidth,
-                     ProgressBar* progress);
+// outside the window are left alone) and, when not null, `depth` (one float per pixel).
+// Runs on the calling TBB arena. Returns the number of samples taken. `progress` advances
+// once per pixel row; it may be null.
+uint64_t sampleImage(const SamplingSettings& settings, SampleSource& source, float* pixels, float* depth,
+                     int imageWidth, ProgressBar* progress);
 
 }  // namespace sandray::render

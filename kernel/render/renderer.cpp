@@ -75,23 +75,34 @@ struct ServicesDuringRender {
 };
 }  // namespace
 
-bool Renderer::sample(float x, float y, float rgba[4]) {
+bool Renderer::sample(float x, float y, float values[]) {
   Ray ray = eyeCamera_->primaryRay(x, y);
   ++tCounters.eyeRays;
   miColor color{0, 0, 0, 0};
-  bool answered;
+  values[4] = 0;
   if (lens_.empty()) {
-    answered = trace(ray, eyeRay(x, y), &color);
-  } else {
-    // Lens shaders see the eye ray and trace what they choose with mi_trace_eye.
-    miState ls;
-    startState(ls, miRAY_EYE, ray);
-    ls.raster_x = x;
-    ls.raster_y = y;
-    ls.volume = cameraVolume_;
-    answered = shaders_.run(lens_, &color, &ls);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh = rayHitFor(ray);
+    rtcIntersect1(scene_->top(), &context, &rh);
+    return eyeSample(ray, rh, x, y, values);
   }
-  return answered && finiteSample(color, rgba);  // nothing: black, alpha 0
+  // Lens shaders see the eye ray and trace what they choose with mi_trace_eye; such samples
+  // have no depth.
+  miState ls;
+  startState(ls, miRAY_EYE, ray);
+  ls.raster_x = x;
+  ls.raster_y = y;
+  ls.volume = cameraVolume_;
+  return shaders_.run(lens_, &color, &ls) && finiteSample(color, values);  // nothing: black, alpha 0
+}
+
+bool Renderer::eyeSample(const Ray& ray, RTCRayHit& rh, float x, float y, float values[]) {
+  miColor color{0, 0, 0, 0};
+  bool answered = shadeHit(ray, rh, eyeRay(x, y), &color) && finiteSample(color, values);
+  // The depth of what the eye sees first, along the camera's view axis.
+  values[4] = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID ? rh.ray.tfar * dot(ray.direction, viewAxis_) : 0.0f;
+  return answered;
 }
 
 void Renderer::batchDone() {
@@ -108,8 +119,8 @@ void Renderer::batchDone() {
   tCounters = RayCounters{};
 }
 
-void Renderer::sampleMany(int count, const float* xy, float* rgba, uint8_t* answered) {
-  if (!lens_.empty()) return SampleSource::sampleMany(count, xy, rgba, answered);
+void Renderer::sampleMany(int count, const float* xy, float* values, uint8_t* answered) {
+  if (!lens_.empty()) return SampleSource::sampleMany(count, xy, values, answered);
   // Eye rays of neighbouring samples are coherent: Embree traces them together as packets.
   thread_local std::vector<RTCRayHit> hits;
   thread_local std::vector<Ray> rays;
@@ -124,11 +135,8 @@ void Renderer::sampleMany(int count, const float* xy, float* rgba, uint8_t* answ
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcIntersect1M(scene_->top(), &context, hits.data(), static_cast<unsigned>(count), sizeof(RTCRayHit));
   tCounters.eyeRays += uint64_t(count);
-  for (int k = 0; k < count; ++k) {
-    miColor color{0, 0, 0, 0};
-    answered[k] = shadeHit(rays[k], hits[k], eyeRay(xy[2 * k], xy[2 * k + 1]), &color) &&
-                  finiteSample(color, rgba + 4 * k);
-  }
+  for (int k = 0; k < count; ++k)
+    answered[k] = eyeSample(rays[k], hits[k], xy[2 * k], xy[2 * k + 1], values + kSampleValues * k);
 }
 
 bool Renderer::finiteSample(const miColor& color, float rgba[4]) {
@@ -289,6 +297,10 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   image_.height = cs.yResolution;
   image_.channels = 4;
   image_.pixels.assign(size_t(image_.width) * image_.height * 4, 0.0f);
+  depth_.width = image_.width;
+  depth_.height = image_.height;
+  depth_.channels = 1;
+  depth_.pixels.assign(size_t(image_.width) * image_.height, 0.0f);
   bindShaders(db);
   SamplingSettings sampling;
   sampling.minLevel = opt->min_samples;
@@ -322,7 +334,8 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   auto renderStart = std::chrono::steady_clock::now();
   // Every sample is keyed by its position: the image does not depend on the number of threads.
   tbb::task_arena arena(threads_ > 0 ? threads_ : tbb::task_arena::automatic);
-  arena.execute([&] { sampleImage(sampling, *this, image_.pixels.data(), image_.width, &progress); });
+  viewAxis_ = camera.viewAxis();
+  arena.execute([&] { sampleImage(sampling, *this, image_.pixels.data(), depth_.pixels.data(), image_.width, &progress); });
   eyeCamera_ = nullptr;
   progress.finish();
   stats_.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - renderStart).count();
@@ -349,7 +362,7 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   auto outputStart = std::chrono::steady_clock::now();
   for (const Output& o : outputs) {
     std::string error;
-    if (!writeImage(image_, o.settings, error)) {
+    if (!writeImage(o.settings.dataType == "z" ? depth_ : image_, o.settings, error)) {
       messages.error(Module::Image, at, error);
       ok = false;
     } else {

@@ -70,6 +70,7 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   void setThreads(int threads) { threads_ = threads; }
   void setOverrides(const RenderOverrides& o) { overrides_ = o; }
   const ImageBuffer& image() const { return image_; }
+  const ImageBuffer& depth() const { return depth_; }  // one channel: the view-axis depth, 0 for nothing
   const RenderStatistics& statistics() const { return stats_; }
   // The compiled scene of the last render (null before the first).
   const RenderScene* scene() const { return scene_.get(); }
@@ -87,8 +88,10 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   const std::vector<unsigned>* instanceLights(unsigned instance) override;
   void* lightParameters(unsigned lightOrInstance) override;
   // SampleSource: an eye ray through the lens shaders, for the image sampler.
-  bool sample(float x, float y, float rgba[4]) override;
-  void sampleMany(int count, const float* xy, float* rgba, uint8_t* answered) override;
+  bool sample(float x, float y, float values[]) override;
+  void sampleMany(int count, const float* xy, float* values, uint8_t* answered) override;
+  // Shades an intersected eye ray into a sample's values (colour and depth).
+  bool eyeSample(const Ray& ray, RTCRayHit& rh, float x, float y, float values[]);
   // The sample's colour into rgba if it is finite; false (counted) if not.
   static bool finiteSample(const miColor& color, float rgba[4]);
   void batchDone() override;  // adds this thread's ray counts to the statistics
@@ -149,6 +152,8 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   float pixelSpread_ = 0, pixelWidth_ = 0;
   const CameraModel* eyeCamera_ = nullptr;  // during the pixel loop
   ImageBuffer image_;
+  ImageBuffer depth_;
+  Vec3 viewAxis_;  // the camera's -Z in world space, during the pixel loop
   RenderStatistics stats_;
   std::chrono::steady_clock::time_point lastRenderEnd_ = std::chrono::steady_clock::now();
   int threads_ = 0;
