@@ -268,6 +268,40 @@ TEST(Renderer, DepthOutputHoldsTheViewAxisDistance) {
   std::remove(path.c_str());
 }
 
+// Every texture space, bump bases and surface derivatives reach the state (vectors through
+// the instance transform, here a scale by 2), with the object's label; a trilist's second
+// 2D space and its triangle labels too.
+TEST(Renderer, StatesCarryEveryTextureSpaceDerivativesAndLabels) {
+  RenderSession session;
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" samples 0 0 end options\n"
+                   "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 8 8 end camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+                   "material \"m\" \"t_spaces\" () end material\n"
+                   "object \"quad\" tag 42 group -1 -1 0 1 -1 0 1 1 0 -1 1 0  0.25 0 0 0.75 0 0 2 0 0 0 3 0 5 0 0 0 5 0\n"
+                   "  v 0 d 8 9 t 4 t 5 6 7 v 1 d 8 9 t 4 t 5 6 7 v 2 d 8 9 t 4 t 5 6 7 v 3 d 8 9 t 4 t 5 6 7\n"
+                   "  c 0 1 2 3 end group end object\n"
+                   "object \"tri\" trilist vertex 3 p t 2 2 triangle 1\n"
+                   "  0 0 0 0 0 0.6 0.6  2 0 0 0 0 0.6 0.6  0 2 0 0 0 0.6 0.6\n  7 0 1 2\n"
+                   "  end trilist end object\n"
+                   "instance \"q\" \"quad\" material \"m\" transform 0.5 0 0 0 0 0.5 0 0 0 0 0.5 0 1 0 0 1 end instance\n"
+                   "instance \"t\" \"tri\" material \"m\" transform 1 0 0 0 0 1 0 0 0 0 1 0 -1 1 0 1 end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"q\" \"t\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  const std::vector<float>& im = session.renderer.image().pixels;
+  const float* quad = &im[(size_t(4) * 8 + 1) * 4];  // world (-2.5, 0.5): the quad spans [-4, 0] x [-2, 2]
+  EXPECT_FLOAT_EQ(quad[0], 0.75f);
+  EXPECT_FLOAT_EQ(quad[1], 4.0f);
+  EXPECT_FLOAT_EQ(quad[2], 10.0f);
+  EXPECT_FLOAT_EQ(quad[3], 42.0f);
+  const float* tri = &im[(size_t(3) * 8 + 5) * 4];  // world (1.5, -0.5): the triangle spans (1, -1) (3, -1) (1, 1)
+  EXPECT_FLOAT_EQ(tri[0], 0.6f);
+  EXPECT_FLOAT_EQ(tri[1], -1.0f);  // no bump basis
+  EXPECT_FLOAT_EQ(tri[2], -1.0f);  // no derivatives
+  EXPECT_FLOAT_EQ(tri[3], 7.0f);   // the triangle's label
+}
+
 TEST(Renderer, CameraOutputsAreWritten) {
   std::string path = "/tmp/sandray_render_" + std::to_string(::getpid()) + ".exr";
   RenderSession session;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <sstream>
 
 #include "render/triangulate.h"
 #include "shader.h"
@@ -58,6 +59,48 @@ struct MeshSize {
   size_t bytes() const { return (vertices + 1) * 16 + vertices * 24 + triangles * 16 + 4096; }
 };
 
+// Where a trilist vertex keeps what it has: float offsets after the position.
+struct TrilistLayout {
+  int normal = -1;
+  int firstDerivs = -1, secondDerivs = -1;  // `d`: dP/du dP/dv; `d2`: d2P/du2 d2P/dv2 d2P/dudv
+  uint32_t derivCount = 0;
+  std::vector<std::pair<int, int>> textures;  // offset and dimension of each texture space
+};
+
+TrilistLayout trilistLayout(const mi::TriangleList& t) {
+  TrilistLayout l;
+  int offset = 0;
+  for (const std::string& entry : t.layout) {
+    std::istringstream words(entry);
+    std::string kind;
+    words >> kind;
+    if (kind == "p") {
+      offset += 3;
+    } else if (kind == "n") {
+      l.normal = offset;
+      offset += 3;
+    } else if (kind == "d") {
+      l.firstDerivs = offset;
+      l.derivCount = std::max(l.derivCount, 2u);
+      offset += 6;
+    } else if (kind == "d2") {
+      l.secondDerivs = offset;
+      l.derivCount = 5;
+      offset += 9;
+    } else if (kind == "m" || kind == "b") {
+      int k = 1;
+      words >> k;
+      offset += 3 * k;
+    } else {  // t or u, each number the dimension of one space
+      for (int dims = 0; words >> dims;) {
+        if (kind == "t") l.textures.emplace_back(offset, dims);
+        offset += dims;
+      }
+    }
+  }
+  return l;
+}
+
 MeshSize meshSize(const mi::Element& object) {
   MeshSize m;
   if (!object.geometry) return m;
@@ -81,31 +124,65 @@ bool RenderScene::buildMesh(const db::Database& db, const mi::Element& object, M
   if (!object.geometry) return true;
   // The arrays are sized up front from the parsed ones and filled in place in the arena.
   const MeshSize size = meshSize(object);
-  bool hasNormals = false, hasUvs = false;
+  bool hasNormals = false, hasBumps = false, hasLabels = false;
+  uint32_t spaces = 0, derivCount = 0;
   for (const mi::ObjectGroup& g : object.geometry->groups)
     for (const mi::VertexRun& run : g.vertexRuns) {
       hasNormals = hasNormals || run.layout.normal;
-      hasUvs = hasUvs || !run.layout.textures.empty();
+      spaces = std::max<uint32_t>(spaces, uint32_t(run.layout.textures.size()));
+      for (uint8_t t : run.layout.textures) hasBumps = hasBumps || t == 3;
+      derivCount = std::max<uint32_t>(derivCount, run.layout.derivs);
     }
-  for (const mi::TriangleList& t : object.geometry->trilists) hasNormals = hasNormals || (t.layout.size() > 1 && t.layout[1] == "n");
+  std::vector<TrilistLayout> trilistLayouts;
+  for (const mi::TriangleList& t : object.geometry->trilists) {
+    trilistLayouts.push_back(trilistLayout(t));
+    hasNormals = hasNormals || trilistLayouts.back().normal >= 0;
+    spaces = std::max<uint32_t>(spaces, uint32_t(trilistLayouts.back().textures.size()));
+    derivCount = std::max<uint32_t>(derivCount, trilistLayouts.back().derivCount);
+    hasLabels = hasLabels || !t.labels.empty();
+  }
+  spaces = std::min<uint32_t>(spaces, kMaxTextureSpaces);
+  mesh.textureSpaces = spaces;
+  mesh.derivCount = derivCount;
+  if (const mi::Statement* tag = mi::lastStatement(object, "tag"); tag && !tag->args.empty())
+    mesh.label = static_cast<uint32_t>(tag->args[0].number);
   if (!arena_->allocate(mesh.positions, (size.vertices + 1) * 4) ||
       (hasNormals && !arena_->allocate(mesh.normals, size.vertices * 3)) ||
-      (hasUvs && !arena_->allocate(mesh.uvs, size.vertices * 3)) || !arena_->allocate(mesh.indices, size.triangles * 3) ||
-      !arena_->allocate(mesh.materials, size.triangles))
+      (spaces && !arena_->allocate(mesh.uvs, size.vertices * 3 * spaces)) ||
+      (spaces && hasBumps && !arena_->allocate(mesh.bumps, size.vertices * 6 * spaces)) ||
+      (derivCount && !arena_->allocate(mesh.derivs, size.vertices * 3 * derivCount)) ||
+      !arena_->allocate(mesh.indices, size.triangles * 3) || !arena_->allocate(mesh.materials, size.triangles) ||
+      (hasLabels && !arena_->allocate(mesh.labels, size.triangles)))
     return false;
   size_t vertex = 0, triangle = 0;
-  auto addVertex = [&](const float* p, const float* n, const float* uv) {
+  // One vertex: its position and whatever else it has (null: absent, left zero).
+  struct VertexData {
+    const float* normal = nullptr;
+    const float* derivs[5] = {};
+    const float* textures[kMaxTextureSpaces] = {};
+    int textureDims[kMaxTextureSpaces] = {};  // components given (trilists: 1 to 4; groups: 3)
+    const float* bumpU[kMaxTextureSpaces] = {};
+    const float* bumpV[kMaxTextureSpaces] = {};
+  };
+  auto addVertex = [&](const float* p, const VertexData& d) {
     std::copy(p, p + 3, &mesh.positions[vertex * 4]);
-    if (hasNormals && n) std::copy(n, n + 3, &mesh.normals[vertex * 3]);
-    if (hasUvs && uv) std::copy(uv, uv + 3, &mesh.uvs[vertex * 3]);
+    if (hasNormals && d.normal) std::copy(d.normal, d.normal + 3, &mesh.normals[vertex * 3]);
+    for (uint32_t k = 0; k < spaces; ++k) {
+      if (d.textures[k]) std::copy_n(d.textures[k], std::min(3, d.textureDims[k]), &mesh.uvs[(vertex * spaces + k) * 3]);
+      if (hasBumps && d.bumpU[k]) std::copy_n(d.bumpU[k], 3, &mesh.bumps[(vertex * spaces + k) * 6]);
+      if (hasBumps && d.bumpV[k]) std::copy_n(d.bumpV[k], 3, &mesh.bumps[(vertex * spaces + k) * 6 + 3]);
+    }
+    for (uint32_t k = 0; k < derivCount; ++k)
+      if (d.derivs[k]) std::copy_n(d.derivs[k], 3, &mesh.derivs[(vertex * derivCount + k) * 3]);
     ++vertex;
   };
-  auto addTriangle = [&](uint32_t a, uint32_t b, uint32_t c, db::Tag material) {
+  auto addTriangle = [&](uint32_t a, uint32_t b, uint32_t c, db::Tag material, uint32_t label) {
     if (triangle >= size.triangles) return;
     mesh.indices[triangle * 3] = a;
     mesh.indices[triangle * 3 + 1] = b;
     mesh.indices[triangle * 3 + 2] = c;
     mesh.materials[triangle] = material;
+    if (hasLabels) mesh.labels[triangle] = label;
     ++triangle;
   };
   for (const mi::ObjectGroup& g : object.geometry->groups) {
@@ -116,14 +193,28 @@ bool RenderScene::buildMesh(const db::Database& db, const mi::Element& object, M
       uint32_t end = r + 1 < g.vertexRuns.size() ? g.vertexRuns[r + 1].firstVertex : g.vertexCount;
       uint32_t stride = run.layout.intsPerVertex();
       for (uint32_t v = run.firstVertex; v < end; ++v) {
-        const uint32_t* d = g.vertexData.data() + run.dataOffset + size_t(v - run.firstVertex) * stride;
-        const float* p = g.vectors.data() + size_t(d[0]) * 3;
+        // The vertex's vector indices in the order written: v n d... t... (m u follow).
+        const uint32_t* idx = g.vertexData.data() + run.dataOffset + size_t(v - run.firstVertex) * stride;
+        auto vec = [&](uint32_t i) { return g.vectors.data() + size_t(i) * 3; };
+        const float* p = vec(idx[0]);
         points[v] = Point3{p[0], p[1], p[2]};
+        VertexData d;
         size_t k = 1;
-        const float* n = run.layout.normal ? g.vectors.data() + size_t(d[k++]) * 3 : nullptr;
-        k += run.layout.derivs;
-        const float* uv = !run.layout.textures.empty() ? g.vectors.data() + size_t(d[k]) * 3 : nullptr;
-        addVertex(p, n, uv);
+        if (run.layout.normal) d.normal = vec(idx[k++]);
+        for (uint8_t i = 0; i < run.layout.derivs; ++i) d.derivs[i] = vec(idx[k++]);
+        for (size_t t = 0; t < run.layout.textures.size(); ++t) {
+          bool kept = t < size_t(kMaxTextureSpaces);
+          if (kept) {
+            d.textures[t] = vec(idx[k]);
+            d.textureDims[t] = 3;
+          }
+          if (run.layout.textures[t] == 3 && kept) {
+            d.bumpU[t] = vec(idx[k + 1]);
+            d.bumpV[t] = vec(idx[k + 2]);
+          }
+          k += run.layout.textures[t];
+        }
+        addVertex(p, d);
       }
     }
     std::vector<db::Tag> materialTags;
@@ -159,23 +250,38 @@ bool RenderScene::buildMesh(const db::Database& db, const mi::Element& object, M
         } else {
           triangulatePolygon(points, loops, run.kind == mi::PolygonRun::Kind::Convex, tris);
         }
-        for (size_t t = 0; t + 2 < tris.size(); t += 3) addTriangle(base + tris[t], base + tris[t + 1], base + tris[t + 2], material);
+        for (size_t t = 0; t + 2 < tris.size(); t += 3)
+          addTriangle(base + tris[t], base + tris[t + 1], base + tris[t + 2], material, 0);
       }
     }
   }
-  for (const mi::TriangleList& t : object.geometry->trilists) {
+  for (size_t l = 0; l < object.geometry->trilists.size(); ++l) {
+    const mi::TriangleList& t = object.geometry->trilists[l];
+    const TrilistLayout& layout = trilistLayouts[l];
     uint32_t base = static_cast<uint32_t>(vertex);
-    bool normals = t.layout.size() > 1 && t.layout[1] == "n";
     for (uint32_t v = 0; v < t.vertexCount; ++v) {
       const float* f = t.vertices.data() + size_t(v) * t.floatsPerVertex;
-      addVertex(f, normals ? f + 3 : nullptr, nullptr);
+      VertexData d;
+      if (layout.normal >= 0) d.normal = f + layout.normal;
+      for (int i = 0; i < 2 && layout.firstDerivs >= 0; ++i) d.derivs[i] = f + layout.firstDerivs + 3 * i;
+      for (int i = 0; i < 3 && layout.secondDerivs >= 0; ++i) d.derivs[2 + i] = f + layout.secondDerivs + 3 * i;
+      for (size_t k = 0; k < layout.textures.size() && k < size_t(kMaxTextureSpaces); ++k) {
+        d.textures[k] = f + layout.textures[k].first;
+        d.textureDims[k] = layout.textures[k].second;
+      }
+      addVertex(f, d);
     }
-    for (size_t i = 0; i + 2 < t.indices.size(); i += 3)
-      addTriangle(base + t.indices[i], base + t.indices[i + 1], base + t.indices[i + 2], db::kNullTag);
+    uint32_t labelRun = 0, label = 0;
+    for (size_t i = 0; i + 2 < t.indices.size(); i += 3) {
+      uint32_t tri = uint32_t(i / 3);
+      while (labelRun < t.labels.size() && t.labels[labelRun].firstTriangle <= tri) label = t.labels[labelRun++].label;
+      addTriangle(base + t.indices[i], base + t.indices[i + 1], base + t.indices[i + 2], db::kNullTag, label);
+    }
   }
   // Degenerate polygons may give fewer triangles than the count allows for.
   mesh.indices.shrink(triangle * 3);
   mesh.materials.shrink(triangle);
+  mesh.labels.shrink(triangle);
   return true;
 }
 

@@ -24,13 +24,22 @@
 
 namespace sandray::render {
 
-// One object's triangles, in the arena.
+// Texture spaces kept per vertex; further `t` spaces of a vertex are not rendered.
+constexpr int kMaxTextureSpaces = 8;
+
+// One object's triangles, in the arena. Per-vertex arrays are empty when no vertex has the data.
 struct Mesh {
   ArenaArray<float> positions;     // x y z pad per vertex, and one padding vertex (Embree reads 16 bytes)
-  ArenaArray<float> normals;       // x y z per vertex, empty when the object has no `n`
-  ArenaArray<float> uvs;           // texture space 0: x y z per vertex, empty when absent
+  ArenaArray<float> normals;       // x y z per vertex (`n`)
+  ArenaArray<float> uvs;           // textureSpaces x (x y z) per vertex (`t`)
+  ArenaArray<float> bumps;         // textureSpaces x (u: x y z, v: x y z) per vertex (`t` with a bump basis)
+  ArenaArray<float> derivs;        // derivCount x (x y z) per vertex: dP/du, dP/dv, d2P/du2, d2P/dv2, d2P/dudv
   ArenaArray<uint32_t> indices;    // three per triangle
   ArenaArray<db::Tag> materials;   // per triangle; 0: the instance's material
+  ArenaArray<uint32_t> labels;     // per triangle (trilist labels), else empty
+  uint32_t textureSpaces = 0;
+  uint32_t derivCount = 0;
+  uint32_t label = 0;              // the object's `tag`
   uint64_t version = 0;            // the object's version it was built from
   size_t vertices() const { return positions.empty() ? 0 : positions.size() / 4 - 1; }
   size_t triangles() const { return indices.size() / 3; }

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <vector>
 
+#include <tbb/task_arena.h>
+
 #include "render/ray_math.h"
 #include "shader.h"
 
@@ -89,7 +91,7 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
   const Mesh& mesh = *si.mesh;
   uint32_t prim = rh.hit.primID;
   uint32_t i0 = 0, i1 = 0, i2 = 0;  // the vertices, read only when there is per-vertex data
-  if (!mesh.normals.empty() || !mesh.uvs.empty()) {
+  if (!mesh.normals.empty() || !mesh.uvs.empty() || !mesh.derivs.empty()) {
     i0 = mesh.indices[size_t(prim) * 3];
     i1 = mesh.indices[size_t(prim) * 3 + 1];
     i2 = mesh.indices[size_t(prim) * 3 + 2];
@@ -129,13 +131,35 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
   state.bary[1] = u;
   state.bary[2] = v;
   state.instance = si.instance;
-  miVector uv{0, 0, 0};
-  if (!mesh.uvs.empty()) {
-    const float *t0 = &mesh.uvs[size_t(i0) * 3], *t1 = &mesh.uvs[size_t(i1) * 3], *t2 = &mesh.uvs[size_t(i2) * 3];
-    uv = miVector{w * t0[0] + u * t1[0] + v * t2[0], w * t0[1] + u * t1[1] + v * t2[1], w * t0[2] + u * t1[2] + v * t2[2]};
-    state.tex_list = &uv;
-    state.tex = uv;
+  // Per-vertex data, interpolated: every texture space with its bump basis, the surface
+  // derivatives (object-space vectors carried to world space like the normal).
+  miVector spaces[kMaxTextureSpaces], bumpU[kMaxTextureSpaces], bumpV[kMaxTextureSpaces], derivs[5];
+  auto interpolate = [&](const ArenaArray<float>& data, size_t stride, size_t at) {
+    const float *a0 = &data[i0 * stride + at], *a1 = &data[i1 * stride + at], *a2 = &data[i2 * stride + at];
+    return Vec3{w * a0[0] + u * a1[0] + v * a2[0], w * a0[1] + u * a1[1] + v * a2[1], w * a0[2] + u * a1[2] + v * a2[2]};
+  };
+  if (const size_t n = mesh.textureSpaces; n > 0) {
+    for (size_t k = 0; k < n; ++k) {
+      spaces[k] = mv(interpolate(mesh.uvs, 3 * n, 3 * k));
+      if (!mesh.bumps.empty()) {
+        bumpU[k] = mv(transformVector(si.localToWorld, interpolate(mesh.bumps, 6 * n, 6 * k)));
+        bumpV[k] = mv(transformVector(si.localToWorld, interpolate(mesh.bumps, 6 * n, 6 * k + 3)));
+      }
+    }
+    state.tex_list = spaces;
+    state.tex = spaces[0];
+    if (!mesh.bumps.empty()) {
+      state.bump_x_list = bumpU;
+      state.bump_y_list = bumpV;
+    }
   }
+  if (const size_t n = mesh.derivCount; n > 0) {
+    for (size_t k = 0; k < n; ++k) derivs[k] = mv(transformVector(si.localToWorld, interpolate(mesh.derivs, 3 * n, 3 * k)));
+    state.derivs = derivs;
+  }
+  state.label = mesh.labels.empty() ? mesh.label : mesh.labels[prim];
+  state.thread = static_cast<short>(std::max(0, tbb::this_task_arena::current_thread_index()));
+  state.shadow_tol = surfaceOffset(hit, state.dist);
   // The pixel's cone at this hit, laid on the surface (its width across the ray, stretched by
   // 1 / cos along it) and carried into texture space 0 through the triangle's edges: what a
   // filtered texture averages over.
@@ -147,7 +171,8 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
     const float* p2 = &mesh.positions[size_t(i2) * 4];
     Vec3 e1 = transformVector(si.localToWorld, Vec3{p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]});
     Vec3 e2 = transformVector(si.localToWorld, Vec3{p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]});
-    const float *t0 = &mesh.uvs[size_t(i0) * 3], *t1 = &mesh.uvs[size_t(i1) * 3], *t2 = &mesh.uvs[size_t(i2) * 3];
+    const size_t uvStride = 3 * size_t(mesh.textureSpaces);
+    const float *t0 = &mesh.uvs[i0 * uvStride], *t1 = &mesh.uvs[i1 * uvStride], *t2 = &mesh.uvs[i2 * uvStride];
     float g11 = dot(e1, e1), g12 = dot(e1, e2), g22 = dot(e2, e2), det = g11 * g22 - g12 * g12;
     Vec3 across = cross(geometric, ray.direction);
     if (dot(across, across) < 1e-12f)  // head on: any direction in the surface will do

@@ -399,3 +399,15 @@ DLLEXPORT miBoolean t_sky(miColor* result, miState* state, struct t_sky_params* 
   result->a = 1;
   return miTRUE;
 }
+
+/* t_spaces: what the state holds for a hit: r = texture space 1's x, g = the bump basis u
+   of space 1 (x), b = dP/du (x), a = the label; -1 for what is missing */
+DLLEXPORT int t_spaces_version(void) { return 1; }
+DLLEXPORT miBoolean t_spaces(miColor* result, miState* state, void* p) {
+  (void)p;
+  result->r = state->tex_list ? state->tex_list[1].x : -1;
+  result->g = state->bump_x_list ? state->bump_x_list[1].x : -1;
+  result->b = state->derivs ? state->derivs[0].x : -1;
+  result->a = (miScalar)state->label;
+  return miTRUE;
+}
