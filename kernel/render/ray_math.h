@@ -63,6 +63,7 @@ inline RTCRayHit rayHitFor(const Ray& ray) {
 // per ray would make the threads fight over one cache line.
 struct RayCounters {
   uint64_t eyeRays = 0, hits = 0, shaderCalls = 0, badSamples = 0, lightSamples = 0, shadowRays = 0, secondaryRays = 0;
+  short thread = 0;  // this thread's number in the render (state->thread), set per batch
 };
 extern thread_local RayCounters tCounters;
 

@@ -139,7 +139,7 @@ bool RenderScene::buildMesh(const db::Database& db, const mi::Element& object, M
     hasNormals = hasNormals || trilistLayouts.back().normal >= 0;
     spaces = std::max<uint32_t>(spaces, uint32_t(trilistLayouts.back().textures.size()));
     derivCount = std::max<uint32_t>(derivCount, trilistLayouts.back().derivCount);
-    hasLabels = hasLabels || !t.labels.empty();
+    for (const mi::TriangleList::LabelRun& run : t.labels) hasLabels = hasLabels || run.label != 0;
   }
   spaces = std::min<uint32_t>(spaces, kMaxTextureSpaces);
   mesh.textureSpaces = spaces;

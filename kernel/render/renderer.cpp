@@ -76,6 +76,7 @@ struct ServicesDuringRender {
 }  // namespace
 
 bool Renderer::sample(float x, float y, float values[]) {
+  tCounters.thread = static_cast<short>(std::max(0, tbb::this_task_arena::current_thread_index()));
   Ray ray = eyeCamera_->primaryRay(x, y);
   ++tCounters.eyeRays;
   miColor color{0, 0, 0, 0};
@@ -116,11 +117,14 @@ void Renderer::batchDone() {
     stats_.shadowRays += tCounters.shadowRays;
     stats_.secondaryRays += tCounters.secondaryRays;
   }
+  const short thread = tCounters.thread;
   tCounters = RayCounters{};
+  tCounters.thread = thread;
 }
 
 void Renderer::sampleMany(int count, const float* xy, float* values, uint8_t* answered) {
   if (!lens_.empty()) return SampleSource::sampleMany(count, xy, values, answered);
+  tCounters.thread = static_cast<short>(std::max(0, tbb::this_task_arena::current_thread_index()));
   // Eye rays of neighbouring samples are coherent: Embree traces them together as packets.
   thread_local std::vector<RTCRayHit> hits;
   thread_local std::vector<Ray> rays;
@@ -297,10 +301,21 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   image_.height = cs.yResolution;
   image_.channels = 4;
   image_.pixels.assign(size_t(image_.width) * image_.height * 4, 0.0f);
-  depth_.width = image_.width;
-  depth_.height = image_.height;
+  const db::StoredElement* cameraElement = db.find(cameraInstance.element.item);
+  std::vector<Output> outputs = outputsOf(cameraElement ? cameraElement->element : cameraInstance.element, opt);
+  if (!overrides_.outputPath.empty()) {
+    Output o = outputs.empty() ? Output{} : outputs.front();
+    o.settings.path = overrides_.outputPath;
+    o.settings.fileType = overrides_.outputType;
+    if (outputs.empty()) o.settings.dataType = "rgba";
+    outputs = {o};
+  }
+  // The depth buffer only when an output asks for it.
+  const bool wantDepth = std::any_of(outputs.begin(), outputs.end(), [](const Output& o) { return o.settings.dataType == "z"; });
+  depth_.width = wantDepth ? image_.width : 0;
+  depth_.height = wantDepth ? image_.height : 0;
   depth_.channels = 1;
-  depth_.pixels.assign(size_t(image_.width) * image_.height, 0.0f);
+  depth_.pixels.assign(wantDepth ? size_t(image_.width) * image_.height : 0, 0.0f);
   bindShaders(db);
   SamplingSettings sampling;
   sampling.minLevel = opt->min_samples;
@@ -335,7 +350,9 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   // Every sample is keyed by its position: the image does not depend on the number of threads.
   tbb::task_arena arena(threads_ > 0 ? threads_ : tbb::task_arena::automatic);
   viewAxis_ = camera.viewAxis();
-  arena.execute([&] { sampleImage(sampling, *this, image_.pixels.data(), depth_.pixels.data(), image_.width, &progress); });
+  arena.execute([&] {
+    sampleImage(sampling, *this, image_.pixels.data(), wantDepth ? depth_.pixels.data() : nullptr, image_.width, &progress);
+  });
   eyeCamera_ = nullptr;
   progress.finish();
   stats_.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - renderStart).count();
@@ -347,15 +364,6 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
                     std::to_string(stats_.eyeRays) + " eye rays, " + std::to_string(stats_.hits) + " hits, " +
                     std::to_string(stats_.triangles) + " triangles (" + std::to_string(stats_.meshesBuilt) +
                     " meshes built)");
-  const db::StoredElement* cameraElement = db.find(cameraInstance.element.item);
-  std::vector<Output> outputs = outputsOf(cameraElement ? cameraElement->element : cameraInstance.element, opt);
-  if (!overrides_.outputPath.empty()) {
-    Output o = outputs.empty() ? Output{} : outputs.front();
-    o.settings.path = overrides_.outputPath;
-    o.settings.fileType = overrides_.outputType;
-    if (outputs.empty()) o.settings.dataType = "rgba";
-    outputs = {o};
-  }
   if (outputs.empty())
     messages.warning(Module::Render, at, "the camera has no output statement: the image is not written");
   bool ok = true;

@@ -70,7 +70,8 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   void setThreads(int threads) { threads_ = threads; }
   void setOverrides(const RenderOverrides& o) { overrides_ = o; }
   const ImageBuffer& image() const { return image_; }
-  const ImageBuffer& depth() const { return depth_; }  // one channel: the view-axis depth, 0 for nothing
+  // One channel: the view-axis depth, 0 for nothing; empty unless the camera has a `z` output.
+  const ImageBuffer& depth() const { return depth_; }
   const RenderStatistics& statistics() const { return stats_; }
   // The compiled scene of the last render (null before the first).
   const RenderScene* scene() const { return scene_.get(); }

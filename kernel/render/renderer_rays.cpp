@@ -6,8 +6,6 @@
 #include <cstring>
 #include <vector>
 
-#include <tbb/task_arena.h>
-
 #include "render/ray_math.h"
 #include "shader.h"
 
@@ -158,7 +156,7 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
     state.derivs = derivs;
   }
   state.label = mesh.labels.empty() ? mesh.label : mesh.labels[prim];
-  state.thread = static_cast<short>(std::max(0, tbb::this_task_arena::current_thread_index()));
+  state.thread = tCounters.thread;
   state.shadow_tol = surfaceOffset(hit, state.dist);
   // The pixel's cone at this hit, laid on the surface (its width across the ray, stretched by
   // 1 / cos along it) and carried into texture space 0 through the triangle's edges: what a
