@@ -370,7 +370,7 @@ TEST(Renderer, VerbosityFourReportsRenderStatistics) {
   std::vector<std::string> lines = statisticsLines(r.run);
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_NE(lines[0].find("1024 eye rays, 1024 shadow rays, 0 secondary rays"), std::string::npos) << lines[0];
-  for (const char* phase : {"s reading the scene", "s compiling", "s rendering", "s writing output", "peak memory"})
+  for (const char* phase : {"s reading the scene", "s compiling", "s building BVHs", "s rendering", "s writing output", "peak memory"})
     EXPECT_NE(lines[0].find(phase), std::string::npos) << phase;
 }
 

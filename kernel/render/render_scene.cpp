@@ -1,6 +1,7 @@
 #include "render/render_scene.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -325,7 +326,9 @@ const Mesh* RenderScene::meshFor(const db::Database& db, const db::StoredElement
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(bvh, geometry);
   rtcReleaseGeometry(geometry);
+  auto bvhStart = std::chrono::steady_clock::now();
   rtcCommitScene(bvh);
+  bvhSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - bvhStart).count();
   bvhs_[object.tag] = bvh;
   return mesh;
 }
@@ -482,6 +485,7 @@ bool RenderScene::walk(const db::Database& db, const db::StoredElement& group, c
 
 bool RenderScene::compile(const db::Database& db, const db::StoredElement& root) {
   meshesBuilt_ = 0;
+  bvhSeconds_ = 0;
   instances_.clear();
   lights_.clear();
   lightInstances_.clear();
@@ -536,7 +540,9 @@ bool RenderScene::compile(const db::Database& db, const db::StoredElement& root)
     rtcAttachGeometryByID(top_, g, id);
     rtcReleaseGeometry(g);
   }
+  auto bvhStart = std::chrono::steady_clock::now();
   rtcCommitScene(top_);
+  bvhSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - bvhStart).count();
   instances_.clear();
   lights_.clear();
   return true;

@@ -102,6 +102,7 @@ class RenderScene {
   // The light instances an instance's `light` list lets through; null without a list.
   const std::vector<unsigned>* instanceLights(db::Tag instance) const;
   size_t meshesBuilt() const { return meshesBuilt_; }  // during the last compile
+  double bvhSeconds() const { return bvhSeconds_; }    // of the last compile, building BVHs
   size_t triangles() const;  // over the objects reachable in the last compile
 
  private:
@@ -137,6 +138,7 @@ class RenderScene {
   std::vector<LightList> lightLists_;
   std::map<db::Tag, int> instanceLightLists_;  // instance tag -> index into lightLists_
   size_t meshesBuilt_ = 0;
+  double bvhSeconds_ = 0;
 };
 
 // A 4x4 product in mental ray's row-vector order: p * (a * b) = (p * a) * b.

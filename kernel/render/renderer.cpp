@@ -274,6 +274,7 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   stats_.readSeconds = std::chrono::duration<double>(compileStart - lastRenderEnd_).count();
   if (!scene_->compile(db, root)) return false;
   stats_.compileSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - compileStart).count();
+  stats_.bvhSeconds = scene_->bvhSeconds();
   stats_.meshesBuilt = scene_->meshesBuilt();
   db_ = &db;
   messages_ = &messages;
@@ -391,13 +392,14 @@ void Renderer::reportStatistics(Messages& messages, const SourceLocation& at) co
   char text[512];
   std::snprintf(text, sizeof text,
                 "statistics: %llu eye rays, %llu shadow rays, %llu secondary rays, %llu light samples, "
-                "%llu shader calls; %.3f s reading the scene, %.3f s compiling (BVH included), %.3f s rendering, "
+                "%llu shader calls; %.3f s reading the scene, %.3f s compiling, %.3f s building BVHs, %.3f s rendering, "
                 "%.3f s writing output; peak memory %.1f MiB",
                 static_cast<unsigned long long>(stats_.eyeRays), static_cast<unsigned long long>(stats_.shadowRays),
                 static_cast<unsigned long long>(stats_.secondaryRays),
                 static_cast<unsigned long long>(stats_.lightSamples),
-                static_cast<unsigned long long>(stats_.shaderCalls), stats_.readSeconds, stats_.compileSeconds,
-                stats_.renderSeconds, stats_.outputSeconds, usage.ru_maxrss / 1024.0);
+                static_cast<unsigned long long>(stats_.shaderCalls), stats_.readSeconds,
+                std::max(0.0, stats_.compileSeconds - stats_.bvhSeconds), stats_.bvhSeconds, stats_.renderSeconds,
+                stats_.outputSeconds, usage.ru_maxrss / 1024.0);
   messages.report(Severity::Progress, Module::Render, at, text);
 }
 

@@ -33,6 +33,7 @@ struct RenderStatistics {
   size_t meshesBuilt = 0;
   size_t triangles = 0;
   double compileSeconds = 0;  // scene compilation incl. BVH builds
+  double bvhSeconds = 0;      // of which building BVHs
   double renderSeconds = 0;   // the pixel loop
   double readSeconds = 0;     // reading the scene: since the renderer was made, or since the last render
   double outputSeconds = 0;   // writing the camera's outputs
