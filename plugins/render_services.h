@@ -34,6 +34,9 @@ class RenderServices {
   // (x, y in [0, 1) from the lower left; repeated outside). False for a missing file
   // (after one error naming it; the values are then a visible magenta) or a bad tag.
   virtual bool lookupTexture(unsigned texture, void* state, const float* coord, int channels, float* out) = 0;
+  // mi_tri_vectors: the three vertices' vectors of the triangle `state` hit, in object space;
+  // `which` 'p' (points), 'n' (normals), 't' (texture space `space`); false when absent.
+  virtual bool triangleVectors(const void* state, int which, int space, const float* vertices[3]) = 0;
   // The light instances of the render, in scene order (mi_global_lights_info).
   virtual const std::vector<unsigned>& globalLights() = 0;
   // The light instances that illuminate `instance` by its (or an enclosing group

@@ -300,6 +300,14 @@ TEST(Renderer, StatesCarryEveryTextureSpaceDerivativesAndLabels) {
   EXPECT_FLOAT_EQ(tri[1], -1.0f);  // no bump basis
   EXPECT_FLOAT_EQ(tri[2], -1.0f);  // no derivatives
   EXPECT_FLOAT_EQ(tri[3], 7.0f);   // the triangle's label
+  // mi_tri_vectors: the quad point (-0.25, 0.25) in object space lies in its second triangle,
+  // vertices 0 2 3 (x -1, 1, -1); mi_luminance with the default weights.
+  session.run.text("incremental material \"m\" \"t_trivec\" () end material\nrender \"root\" \"cam_i\" \"opt\"\n", "tv.mi");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  const float* vectors = &session.renderer.image().pixels[(size_t(4) * 8 + 1) * 4];
+  EXPECT_FLOAT_EQ(vectors[0], -1.0f);
+  EXPECT_FLOAT_EQ(vectors[1], 2.25f);
+  EXPECT_FLOAT_EQ(vectors[2], 0.299f);
 }
 
 TEST(Renderer, CameraOutputsAreWritten) {

@@ -54,6 +54,12 @@ struct RenderOverrides {
   std::string outputType;                // -file_type
 };
 
+// The triangle a state's hit is on; state->pri points at it while the hit is shaded.
+struct HitTriangle {
+  const Mesh* mesh = nullptr;
+  uint32_t primitive = 0;
+};
+
 // A hit being shaded: how far its ray came from the eye, and its pixel's footprint in
 // texture space 0 (what a filtered texture averages over; all zero without coordinates).
 struct ShadingFootprint {
@@ -86,6 +92,7 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   bool lookupTexture(unsigned texture, void* state, const float* coord, int channels, float* out) override;
   bool traceEye(void* result, void* state, const float* origin, const float* direction) override;
   bool traceProbe(void* state, const float* direction, const float* origin) override;
+  bool triangleVectors(const void* state, int which, int space, const float* vertices[3]) override;
   const std::vector<unsigned>& globalLights() override;
   const std::vector<unsigned>* instanceLights(unsigned instance) override;
   void* lightParameters(unsigned lightOrInstance) override;

@@ -204,6 +204,7 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
     ss.type = miRAY_SHADOW;
     ss.material = material;
     ss.instance = si.instance;
+    ss.pri = nullptr;  // the occluder's triangle is not recorded: mi_tri_vectors fails here
     Vec3 hit{origin.x + toLight.x * rh.ray.tfar, origin.y + toLight.y * rh.ray.tfar, origin.z + toLight.z * rh.ray.tfar};
     ss.point = mv(hit);
     ss.dist = rh.ray.tfar;

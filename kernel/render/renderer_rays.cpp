@@ -155,6 +155,8 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
     for (size_t k = 0; k < n; ++k) derivs[k] = mv(transformVector(si.localToWorld, interpolate(mesh.derivs, 3 * n, 3 * k)));
     state.derivs = derivs;
   }
+  HitTriangle triangle{&mesh, prim};
+  state.pri = reinterpret_cast<miRc_intersection*>(&triangle);  // opaque to shaders: mi_tri_vectors reads it
   state.label = mesh.labels.empty() ? mesh.label : mesh.labels[prim];
   state.thread = tCounters.thread;
   state.shadow_tol = surfaceOffset(hit, state.dist);
@@ -231,6 +233,26 @@ bool Renderer::shadeEnvironment(const Ray& ray, const RaySource& from, miColor* 
   state.volume = from.volume;
   if (state.volume) shaded = runVolume(state.volume, result, &state);
   return shaded;
+}
+
+bool Renderer::triangleVectors(const void* stateIn, int which, int space, const float* vertices[3]) {
+  const auto* state = static_cast<const miState*>(stateIn);
+  const auto* hit = state ? reinterpret_cast<const HitTriangle*>(state->pri) : nullptr;
+  if (!hit || !hit->mesh) return false;
+  const Mesh& m = *hit->mesh;
+  for (int k = 0; k < 3; ++k) {
+    size_t v = m.indices[size_t(hit->primitive) * 3 + size_t(k)];
+    if (which == 'p') {
+      vertices[k] = &m.positions[v * 4];
+    } else if (which == 'n' && !m.normals.empty()) {
+      vertices[k] = &m.normals[v * 3];
+    } else if (which == 't' && space >= 0 && uint32_t(space) < m.textureSpaces) {
+      vertices[k] = &m.uvs[(v * m.textureSpaces + size_t(space)) * 3];
+    } else {
+      return false;
+    }
+  }
+  return true;
 }
 
 bool Renderer::traceSecondary(void* resultOut, void* stateIn, int kind, const float* direction) {

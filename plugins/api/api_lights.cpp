@@ -122,6 +122,24 @@ miBoolean mi_trace_continue(miColor* result, miState* state) {
 // shader that hands on to the next segment has nothing left to do.
 miBoolean mi_trace_shadow_seg(miColor* result, miState* state) { return result && state ? miTRUE : miFALSE; }
 
+miBoolean(mi_tri_vectors)(miState* state, int which, int ntex, const miVector** a, const miVector** b,
+                          const miVector** c) {
+  sandray::plugins::RenderServices* s = services("mi_tri_vectors");
+  const float* v[3] = {nullptr, nullptr, nullptr};
+  if (!s || !state || !a || !b || !c || !s->triangleVectors(state, which, ntex, v)) return miFALSE;
+  *a = reinterpret_cast<const miVector*>(v[0]);
+  *b = reinterpret_cast<const miVector*>(v[1]);
+  *c = reinterpret_cast<const miVector*>(v[2]);
+  return miTRUE;
+}
+
+// The options' luminance weights (0.299 0.587 0.114 unless set), or those without options.
+miScalar mi_luminance(miState* state, const miColor* c) {
+  if (!c) return 0;
+  miColor w = state && state->options ? state->options->luminance_weight : miColor{0.299f, 0.587f, 0.114f, 0};
+  return w.r * c->r + w.g * c->g + w.b * c->b;
+}
+
 miBoolean mi_trace_shadow(miColor* result, miState* state) {
   sandray::plugins::RenderServices* s = services("mi_trace_shadow");
   if (!s || !result || !state) return miFALSE;

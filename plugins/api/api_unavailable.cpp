@@ -228,16 +228,6 @@ miBoolean mi_texture_interpolate(miState *state, miUint space, miScalar *result)
   return miFALSE;
 }
 
-miBoolean (mi_tri_vectors)(miState *state, int which, int ntex, const miVector **a, const miVector **b, const miVector **c) {
-  unavailable("mi_tri_vectors", kRenderer);
-  return miFALSE;
-}
-
-miScalar mi_luminance(miState *state, const miColor *c) {
-  unavailable("mi_luminance", kRenderer);
-  return 0;
-}
-
 miBoolean mi_compute_irradiance(miColor *result, miState *state) {
   unavailable("mi_compute_irradiance", kRenderer);
   return miFALSE;

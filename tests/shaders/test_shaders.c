@@ -411,3 +411,17 @@ DLLEXPORT miBoolean t_spaces(miColor* result, miState* state, void* p) {
   result->a = (miScalar)state->label;
   return miTRUE;
 }
+
+/* t_trivec: mi_tri_vectors of the hit triangle: r = the sum of its points' x (object
+   space), g = the sum of texture space 1's x, b = mi_luminance of pure red, a = 1 */
+DLLEXPORT int t_trivec_version(void) { return 1; }
+DLLEXPORT miBoolean t_trivec(miColor* result, miState* state, void* p) {
+  const miVector *a, *b, *c;
+  miColor red = {1, 0, 0, 1};
+  (void)p;
+  result->r = mi_tri_vectors(state, 'p', 0, &a, &b, &c) ? a->x + b->x + c->x : -100;
+  result->g = mi_tri_vectors(state, 't', 1, &a, &b, &c) ? a->x + b->x + c->x : -100;
+  result->b = mi_luminance(state, &red);
+  result->a = 1;
+  return miTRUE;
+}
