@@ -568,6 +568,56 @@ TEST(Renderer, DirectionalLightIsUniformAndShadowsAlongItsDirection) {
   EXPECT_EQ(shadowed, 4 * 4);
 }
 
+// A directional light on a sphere: Lambert's cosine against the exact sphere. The sphere is
+// a 96 x 48 UV mesh with vertex normals; each pixel's orthographic ray is intersected with
+// the true sphere and shaded with its true normal, so what remains is the mesh's error.
+TEST(Renderer, DirectionalLightOnASphereFallsOffWithTheCosine) {
+  const int slices = 96, stacks = 48;
+  std::string vectors, vertices, polygons;
+  char buf[160];
+  for (int j = 0; j <= stacks; ++j)
+    for (int i = 0; i <= slices; ++i) {
+      double theta = M_PI * j / stacks, phi = 2 * M_PI * i / slices;
+      double x = std::sin(theta) * std::cos(phi), y = std::sin(theta) * std::sin(phi), z = std::cos(theta);
+      std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", x, y, z);
+      vectors += buf;
+    }
+  const int points = (slices + 1) * (stacks + 1);
+  for (int v = 0; v < points; ++v) vertices += "v " + std::to_string(v) + " n " + std::to_string(v) + " ";  // unit sphere: normal = point
+  for (int j = 0; j < stacks; ++j)
+    for (int i = 0; i < slices; ++i) {
+      int a = j * (slices + 1) + i, b = a + 1, c = a + slices + 2, d = a + slices + 1;
+      polygons += "c " + std::to_string(a) + " " + std::to_string(d) + " " + std::to_string(c) + " " + std::to_string(b) + "\n";
+    }
+  RenderSession session;
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" samples 0 0 end options\n"
+                   "camera \"cam\" focal infinity aperture 2.5 aspect 1 resolution 40 40 end camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+                   "light \"sun\" \"t_point_light\" (\"color\" 1 1 1) direction -1 -1 -2 end light\n"
+                   "instance \"sun_i\" \"sun\" end instance\n"
+                   "material \"m\" \"t_lambert\" (\"diffuse\" 1 1 1, \"lights\" [\"sun_i\"]) end material\n"
+                   "object \"ball\" group\n" + vectors + vertices + "\n" + polygons + "end group end object\n"
+                   "instance \"b\" \"ball\" material \"m\" end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"sun_i\" \"b\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  const double toLight[3] = {1 / std::sqrt(6.0), 1 / std::sqrt(6.0), 2 / std::sqrt(6.0)};
+  double worst = 0;
+  int checked = 0;
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) {
+      double wx = (x + 0.5 - 20) * 2.5 / 40, wy = (y + 0.5 - 20) * 2.5 / 40, rr = wx * wx + wy * wy;
+      if (rr > 0.9 * 0.9) continue;  // near the silhouette the mesh and the sphere part ways
+      double n[3] = {wx, wy, std::sqrt(1 - rr)};  // where the ray down -z meets the unit sphere
+      double expected = std::max(0.0, n[0] * toLight[0] + n[1] * toLight[1] + n[2] * toLight[2]);
+      worst = std::max(worst, std::fabs(session.renderer.image().pixels[(size_t(y) * 40 + x) * 4] - expected));
+      ++checked;
+    }
+  EXPECT_GT(checked, 600);  // the disc of radius 0.9 covers about 650 pixels
+  EXPECT_LT(worst, 0.005);
+}
+
 // The same lit plane moved 123456.7 units away, where floats are 1/128 apart: shading may move
 // by a few spacings, but shadow rays must leave their surface without overshooting the light
 // (an offset of 1e-4 times the coordinates once started them 12 units away, past it).
