@@ -496,13 +496,13 @@ void ShaderHost::ensureInit(ShaderInstance& inst, void* state) {
   }
 }
 
-bool ShaderHost::invoke(ShaderInstance& inst, void* result, void* state, bool viaFfi) {
+int ShaderHost::invoke(ShaderInstance& inst, void* result, void* state, bool viaFfi) {
   // `call` statements do not run init (the Commands page says so); everything else does.
   if (!viaFfi && !inst.isPhenomenon) ensureInit(inst, state);
   StackFrame frame(&inst);
   CurrentShader shader(state, inst);
   if (inst.isPhenomenon) {
-    bool rc = false;
+    int rc = 0;
     for (ShaderInstance* r : inst.root) rc = invoke(*r, result, state, viaFfi);
     return rc;
   }
@@ -513,13 +513,13 @@ bool ShaderHost::invoke(ShaderInstance& inst, void* result, void* state, bool vi
     void* args[3] = {&result, &state, &params};
     ffi_arg value = 0;
     ffi_call(&cifs().shader, FFI_FN(f.main), &value, args);
-    return static_cast<int32_t>(value) != 0;
+    return static_cast<int32_t>(value);
   }
-  return reinterpret_cast<ShaderEntry>(f.main)(result, state, inst.params) != 0;
+  return reinterpret_cast<ShaderEntry>(f.main)(result, state, inst.params);
 }
 
 bool ShaderHost::call(ShaderInstance& inst, void* result, void* state, void* arg) {
-  if (!arg || inst.isPhenomenon) return invoke(inst, result, state, false);
+  if (!arg || inst.isPhenomenon) return invoke(inst, result, state, false) != 0;
   ensureInit(inst, state);
   StackFrame frame(&inst);
   CurrentShader shader(state, inst);
@@ -528,18 +528,20 @@ bool ShaderHost::call(ShaderInstance& inst, void* result, void* state, void* arg
   return reinterpret_cast<ShaderEntryX>(inst.function->main)(result, state, inst.params, arg) != 0;
 }
 
-bool ShaderHost::run(const BoundList& list, void* result, void* state) {
+bool ShaderHost::run(const BoundList& list, void* result, void* state) { return runValue(list, result, state) != 0; }
+
+int ShaderHost::runValue(const BoundList& list, void* result, void* state) {
   ShadingPoint point;
-  bool rc = false;
+  int rc = 0;
   for (ShaderInstance* inst : list) rc = invoke(*inst, result, state, false);
   return rc;
 }
 
 bool ShaderHost::runForCall(const BoundList& list, void* result, void* state) {
   ShadingPoint point;
-  bool rc = false;
+  int rc = 0;
   for (ShaderInstance* inst : list) rc = invoke(*inst, result, state, true);
-  return rc;
+  return rc != 0;
 }
 
 const uint8_t* ShaderHost::evaluateConnection(const BoundConnection& c, void* state) {

@@ -95,6 +95,9 @@ class ShaderHost {
   // Runs a bound list on one result, each shader seeing what the previous left.
   // `state` is a miState*. Returns the last shader's return value.
   bool run(const BoundList& list, void* result, void* state);
+  // The same, with the last shader's return value as it is (an area light shader's 2 means
+  // "no more samples").
+  int runValue(const BoundList& list, void* result, void* state);
   // `call` statement shaders: through a prepared libffi call interface; init/exit are not run.
   bool runForCall(const BoundList& list, void* result, void* state);
 
@@ -133,7 +136,7 @@ class ShaderHost {
                        const std::map<std::string, const mi::Element*>* local, int depth);
   bool bindPhenomenon(ShaderInstance& inst, int depth);
   void buildFrame(ShaderInstance& inst);
-  bool invoke(ShaderInstance& inst, void* result, void* state, bool viaFfi);
+  int invoke(ShaderInstance& inst, void* result, void* state, bool viaFfi);  // the shader's miBoolean
   void ensureInit(ShaderInstance& inst, void* state);
   const uint8_t* evaluateConnection(const BoundConnection& c, void* state);
 

@@ -843,6 +843,27 @@ TEST(Renderer, RectangleAreaLightMatchesLambertsPolygonFormula) {
   EXPECT_EQ(lightSamples, 64u * 1024u);
 }
 
+// A light shader that returns 2 ends its light's sample loop: one sample per point instead
+// of 32 x 32, and the shader's average is over that one (colour times the cosine).
+TEST(Renderer, ALightShaderReturningTwoTakesNoMoreSamples) {
+  RenderSession session;
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" samples 0 0 end options\n"
+                   "camera \"cam\" focal infinity aperture 4 aspect 1 resolution 8 8 end camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -10 1 end instance\n"
+                   "light \"area\" \"t_once_light\" (\"color\" 0.5 0.5 0.5) origin 0 0 0 rectangle 0.001 0 0 0 0.001 0 32 32 end light\n"
+                   "instance \"l_i\" \"area\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -2 1 end instance\n"
+                   "material \"m\" \"t_lambert\" (\"diffuse\" 1 1 1, \"lights\" [\"l_i\"]) end material\n"
+                   "object \"plane\" group -4 -4 0 4 -4 0 4 4 0 -4 4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "instance \"p\" \"plane\" material \"m\" end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"l_i\" \"p\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  EXPECT_EQ(session.renderer.statistics().lightSamples, 64u);
+  const float* centre = &session.renderer.image().pixels[(size_t(4) * 8 + 4) * 4];  // (0.25, 0.25, 0)
+  EXPECT_NEAR(centre[0], 0.5 * 2 / std::sqrt(0.125 + 4), 1e-3);
+}
+
 // A penumbra in closed form: a blocker over x < 0 halfway up hides, from (px, py, 0), the
 // part of the light with x < -px; the rest shines by the polygon formula. (The blocker faces
 // up and `face back` hides it from the eye, not from shadow rays.)

@@ -10,6 +10,11 @@
 #include "shader.h"
 
 namespace sandray::render {
+
+namespace {
+// The sample counter of a light loop whose light shader said it wants no more samples (2).
+thread_local const int* tFinishedLoop = nullptr;
+}  // namespace
 namespace {
 
 // Two orthonormal vectors perpendicular to `n`.
@@ -65,7 +70,10 @@ bool Renderer::sampleLight(void* resultOut, void* directionOut, float* dotNl, vo
   auto* surface = static_cast<miState*>(stateIn);
   const SceneLight* light = scene_ ? scene_->light(lightInstance) : nullptr;
   if (!light || !db_) return false;
-  if (*samples >= light->samples()) return false;  // point, spot and directional lights have one sample
+  if (*samples >= light->samples() || tFinishedLoop == samples) {  // point, spot and directional lights have one sample
+    tFinishedLoop = nullptr;
+    return false;
+  }
   int index = (*samples)++;
   ++tCounters.lightSamples;
   *result = miColor{0, 0, 0, 0};
@@ -99,8 +107,11 @@ bool Renderer::sampleLight(void* resultOut, void* directionOut, float* dotNl, vo
   if (bound == lightShaders_.end() || bound->second.empty()) return false;
   // A sample the light shader turns down (shadowed, outside its cone) is black but still a
   // sample: the loop goes on while samples remain, and the shader divides by all of them.
+  // A light shader that returns 2 takes no more samples after this one.
   ++tCounters.shaderCalls;
-  if (!shaders_.run(bound->second, result, &ls)) {
+  const int answer = shaders_.runValue(bound->second, result, &ls);
+  if (answer == 2) tFinishedLoop = samples;  // the shader divides by the samples it took
+  if (answer == 0) {
     *result = miColor{0, 0, 0, 0};
     return true;
   }

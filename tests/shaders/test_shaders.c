@@ -425,3 +425,13 @@ DLLEXPORT miBoolean t_trivec(miColor* result, miState* state, void* p) {
   result->a = 1;
   return miTRUE;
 }
+
+/* t_once_light: an area light that answers its first sample with (miBoolean)2: no more
+   samples of this light for this point */
+struct t_once_light_params { miColor color; };
+DLLEXPORT int t_once_light_version(void) { return 1; }
+DLLEXPORT miBoolean t_once_light(miColor* result, miState* state, struct t_once_light_params* p) {
+  (void)state;
+  *result = *mi_eval_color(&p->color);
+  return (miBoolean)2;
+}
