@@ -45,6 +45,7 @@ add_subdirectory(kernel)
 add_subdirectory(sdk/tools)
 add_subdirectory(bench)
 add_subdirectory(examples/shaders)
+add_subdirectory(base_shaders)
 
 if(SANDRAY_TESTS)
   enable_testing()

@@ -53,12 +53,15 @@ gtest_discover_tests(sandray_tests DISCOVERY_TIMEOUT 60)
 
 # Tests that need OpenImageIO (image output, the renderer) live in their own binary:
 # OpenImageIO costs 0.3 s to load, which every discovered test process would pay.
-add_executable(sandray_render_tests image_writer_test.cpp renderer_test.cpp render_cases_test.cpp scene_arena_test.cpp)
+add_executable(sandray_render_tests image_writer_test.cpp renderer_test.cpp render_cases_test.cpp scene_arena_test.cpp
+               base_shaders_test.cpp)
 target_link_libraries(sandray_render_tests PRIVATE sandray::renderer sandray::image OpenImageIO::OpenImageIO
                       sandray::warnings GTest::gtest_main)
 sandray_exports_shader_api(sandray_render_tests)
-add_dependencies(sandray_render_tests test_shaders)
+add_dependencies(sandray_render_tests test_shaders base)
 target_compile_definitions(sandray_render_tests PRIVATE
+  SANDRAY_BASE_SHADER_DIR="$<TARGET_FILE_DIR:base>"
+  SANDRAY_BASE_SHADER_SOURCE="${CMAKE_SOURCE_DIR}/base_shaders"
   SANDRAY_TEST_CASES="${CMAKE_CURRENT_SOURCE_DIR}/cases"
   SANDRAY_TEST_SHADER_DIR="$<TARGET_FILE_DIR:test_shaders>"
   SANDRAY_TEST_SHADER_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/shaders")

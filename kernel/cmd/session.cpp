@@ -7,6 +7,13 @@
 
 namespace sandray {
 
+// The -I folders, then the installed library folder, where base.mi lives beside base.so.
+std::vector<std::string> Session::includePaths() const {
+  std::vector<std::string> paths = options_.includePaths;
+  paths.push_back(SANDRAY_INSTALLED_LIBDIR);
+  return paths;
+}
+
 Session::Session(DiagnosticSink& sink, SessionOptions options)
     : options_(std::move(options)),
       messages_(sink),
@@ -40,7 +47,7 @@ void Session::run(mi::Preprocessor& pre) {
 }
 
 void Session::parseFiles(const std::vector<std::string>& files) {
-  mi::Preprocessor pre(messages_, environment_, mi::IncludeSettings{options_.includePaths, 16});
+  mi::Preprocessor pre(messages_, environment_, mi::IncludeSettings{includePaths(), 16});
   if (files.empty()) {
     pre.openStdin();
   } else {
@@ -55,7 +62,7 @@ void Session::parseFiles(const std::vector<std::string>& files) {
 }
 
 void Session::parseText(const std::string& text, const std::string& name) {
-  mi::Preprocessor pre(messages_, environment_, mi::IncludeSettings{options_.includePaths, 16});
+  mi::Preprocessor pre(messages_, environment_, mi::IncludeSettings{includePaths(), 16});
   pre.openText(text, name);
   run(pre);
 }

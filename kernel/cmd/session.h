@@ -48,6 +48,7 @@ class Session {
   bool echoFailed() const { return echo_ && echo_->failed(); }
 
  private:
+  std::vector<std::string> includePaths() const;
   void run(mi::Preprocessor& pre);
 
   SessionOptions options_;

@@ -790,6 +790,27 @@ extern "C" void mi_reflection_dir_specular(miVector* dir, miState* state) {
   *dir = toMi(reflectionOf(state));
 }
 
+// Phong's highlight: (R . dir)^exponent with R the mirror direction of the ray at the
+// shading normal and dir the direction to the light; 0 where they point apart.
+extern "C" miScalar mi_phong_specular(miScalar spec_exp, miState* state, const miVector* dir) {
+  if (!state || !dir) return 0;
+  V3 r = reflectionOf(state);
+  double s = r.x * dir->x + r.y * dir->y + r.z * dir->z;
+  return s > 0 ? static_cast<miScalar>(std::pow(s, double(spec_exp))) : 0;
+}
+
+// Indirect light (final gathering, global illumination, caustics): sandray computes none of
+// it yet, so the irradiance is black, as in mental ray with those options off.
+extern "C" miBoolean mi_compute_irradiance(miColor* result, miState*) {
+  if (!result) return miFALSE;
+  *result = miColor{0, 0, 0, 0};
+  return miTRUE;
+}
+
+extern "C" miBoolean mi_compute_irradiance_backside(miColor* result, miState* state) {
+  return mi_compute_irradiance(result, state);
+}
+
 // Snell's law from ior_in (the side state->dir comes from) to ior_out.  On total internal
 // reflection returns miFALSE and leaves the mirror direction in *dir.  Indices that are not
 // positive, or equal, give state->dir unchanged.

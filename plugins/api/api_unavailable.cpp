@@ -140,11 +140,6 @@ int mi_choose_lobe(miState *state, miScalar r) {
   return 0;
 }
 
-miScalar mi_phong_specular(miScalar spec_exp, miState *state, const miVector *dir) {
-  unavailable("mi_phong_specular", kRenderer);
-  return 0;
-}
-
 miScalar mi_blong_specular(miScalar spec_exp, miState *state, const miVector *dir) {
   unavailable("mi_blong_specular", kRenderer);
   return 0;
@@ -225,16 +220,6 @@ miBoolean mi_texture_filter_transform(miMatrix ST, miVector p[3], miVector t[3])
 
 miBoolean mi_texture_interpolate(miState *state, miUint space, miScalar *result) {
   unavailable("mi_texture_interpolate", kRenderer);
-  return miFALSE;
-}
-
-miBoolean mi_compute_irradiance(miColor *result, miState *state) {
-  unavailable("mi_compute_irradiance", kRenderer);
-  return miFALSE;
-}
-
-miBoolean mi_compute_irradiance_backside(miColor *result, miState *state) {
-  unavailable("mi_compute_irradiance_backside", kRenderer);
   return miFALSE;
 }
 

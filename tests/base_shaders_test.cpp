@@ -1,0 +1,153 @@
+// The base shader library against closed forms: mib_light_point (no falloff, linear
+// attenuation, shadow factor) lighting mib_illum_lambert and mib_illum_phong on a plane,
+// and base.mi against the compiled base.so.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "render/renderer.h"
+#include "test_support.h"
+
+namespace sandray::test {
+namespace {
+
+const std::string kBaseDir = SANDRAY_BASE_SHADER_DIR;
+const std::string kBaseSource = SANDRAY_BASE_SHADER_SOURCE;
+
+// An orthographic 32 x 32 view of the plane [-4, 4]^2 at z = 0 from z = 10, a point light 2
+// above the origin; `material` and `light` are the shader calls, `extra` more elements.
+struct BaseScene {
+  SceneRun run{[] {
+    SessionOptions o;
+    o.libraryPaths = {kBaseDir};
+    o.includePaths = {kBaseSource};
+    return o;
+  }()};
+  render::Renderer renderer{run.session->shaders()};
+  BaseScene(const std::string& material, const std::string& light, const std::string& extra = "",
+            const std::string& members = "") {
+    run.session->builder().setRenderHandler(&renderer);
+    run.text("link \"base.so\"\n$include \"base.mi\"\n"
+             "options \"opt\" samples 0 0 end options\n"
+             "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 32 32 end camera\n"
+             "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -10 1 end instance\n"
+             "light \"l\" " + light + " origin 0 0 0 end light\n"
+             "instance \"l_i\" \"l\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -2 1 end instance\n"
+             "material \"m\" " + material + " end material\n"
+             "object \"plane\" group -4 -4 0 4 -4 0 4 4 0 -4 4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+             "instance \"p\" \"plane\" material \"m\" end instance\n" + extra +
+             "instgroup \"root\" \"cam_i\" \"l_i\" \"p\" " + members + " end instgroup\n"
+             "render \"root\" \"cam_i\" \"opt\"\n");
+  }
+  const float* pixel(int x, int y) const { return &renderer.image().pixels[(size_t(y) * 32 + x) * 4]; }
+  // The largest relative error of channel 0..2 against expected(x, y, distance to the light, cos).
+  double worst(const std::function<void(double, double, double, double, double[3])>& expected) const {
+    double worst = 0;
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 32; ++x) {
+        double wx = (x + 0.5 - 16) * 0.25, wy = (y + 0.5 - 16) * 0.25;
+        double d = std::sqrt(wx * wx + wy * wy + 4), cosTheta = 2 / d;
+        double e[3];
+        expected(wx, wy, d, cosTheta, e);
+        for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(pixel(x, y)[k] - e[k]) / std::max(e[k], 1e-3));
+      }
+    return worst;
+  }
+};
+
+const char* kLambert = "\"mib_illum_lambert\" (\"ambience\" 0.2 0.2 0.2, \"ambient\" 0.5 1 0.25, "
+                       "\"diffuse\" 0.5 1 0.25, \"lights\" [\"l_i\"])";
+const double kAmbient[3] = {0.1, 0.2, 0.05}, kDiffuse[3] = {0.5, 1, 0.25}, kColor[3] = {0.8, 0.6, 0.4};
+
+TEST(BaseShaders, LambertUnderAPointLightWithoutFalloff) {
+  BaseScene s(kLambert, "\"mib_light_point\" (\"color\" 0.8 0.6 0.4)");
+  ASSERT_TRUE(s.run.errors().empty()) << s.run.errors().front();
+  EXPECT_LT(s.worst([](double, double, double, double c, double e[3]) {
+              for (int k = 0; k < 3; ++k) e[k] = kAmbient[k] + kDiffuse[k] * kColor[k] * c;
+            }),
+            1e-4);
+}
+
+// Phong: the mirror direction of a ray straight down is straight up, so (R . L) = cos.
+TEST(BaseShaders, PhongAddsTheHighlight) {
+  BaseScene s("\"mib_illum_phong\" (\"ambience\" 0.2 0.2 0.2, \"ambient\" 0.5 1 0.25, \"diffuse\" 0.5 1 0.25, "
+              "\"specular\" 0.3 0.3 0.3, \"exponent\" 20, \"lights\" [\"l_i\"])",
+              "\"mib_light_point\" (\"color\" 0.8 0.6 0.4)");
+  ASSERT_TRUE(s.run.errors().empty()) << s.run.errors().front();
+  EXPECT_LT(s.worst([](double, double, double, double c, double e[3]) {
+              for (int k = 0; k < 3; ++k) e[k] = kAmbient[k] + (kDiffuse[k] * c + 0.3 * std::pow(c, 20)) * kColor[k];
+            }),
+            1e-4);
+}
+
+// atten: full light up to `start`, none from `stop`, linear between.
+TEST(BaseShaders, PointLightAttenuatesLinearlyBetweenStartAndStop) {
+  BaseScene s(kLambert, "\"mib_light_point\" (\"color\" 0.8 0.6 0.4, \"atten\" on, \"start\" 1, \"stop\" 3)");
+  ASSERT_TRUE(s.run.errors().empty()) << s.run.errors().front();
+  EXPECT_LT(s.worst([](double, double, double d, double c, double e[3]) {
+              double t = d >= 3 ? 0 : 1 - (d - 1) / 2;
+              for (int k = 0; k < 3; ++k) e[k] = kAmbient[k] + kDiffuse[k] * kColor[k] * c * t;
+            }),
+            1e-4);
+}
+
+// shadow with factor 0.4: a 1 x 1 blocker halfway up leaves 0.4 of the light in its 2 x 2
+// shadow (the blocker itself, with no material, shows nothing).
+TEST(BaseShaders, PointLightShadowsKeepTheFactor) {
+  BaseScene s(kLambert, "\"mib_light_point\" (\"color\" 0.8 0.6 0.4, \"shadow\" on, \"factor\" 0.4)",
+              "object \"blocker\" group -0.5 -0.5 0 0.5 -0.5 0 0.5 0.5 0 -0.5 0.5 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+              "instance \"b\" \"blocker\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 1 end instance\n",
+              "\"b\"");
+  ASSERT_TRUE(s.run.errors().empty()) << s.run.errors().front();
+  double worst = 0;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      double wx = (x + 0.5 - 16) * 0.25, wy = (y + 0.5 - 16) * 0.25;
+      if (std::fabs(wx) < 0.5 && std::fabs(wy) < 0.5) continue;
+      double c = 2 / std::sqrt(wx * wx + wy * wy + 4), light = std::fabs(wx) < 1 && std::fabs(wy) < 1 ? 0.4 : 1;
+      for (int k = 0; k < 3; ++k) {
+        double e = kAmbient[k] + kDiffuse[k] * kColor[k] * c * light;
+        worst = std::max(worst, std::fabs(s.pixel(x, y)[k] - e) / e);
+      }
+    }
+  EXPECT_LT(worst, 1e-4);
+}
+
+// Mode 2: every light but those listed; with the only light listed, ambient alone remains.
+TEST(BaseShaders, ExclusiveModeSkipsTheListedLights) {
+  BaseScene s("\"mib_illum_lambert\" (\"ambience\" 0.2 0.2 0.2, \"ambient\" 0.5 1 0.25, \"diffuse\" 0.5 1 0.25, "
+              "\"mode\" 2, \"lights\" [\"l_i\"])",
+              "\"mib_light_point\" (\"color\" 0.8 0.6 0.4)");
+  ASSERT_TRUE(s.run.errors().empty()) << s.run.errors().front();
+  EXPECT_LT(s.worst([](double, double, double, double, double e[3]) {
+              for (int k = 0; k < 3; ++k) e[k] = kAmbient[k];
+            }),
+            1e-6);
+}
+
+// Every shader base.mi declares is exported by base.so with the declared version (the
+// host's version handshake refuses a mismatch when it binds the shader).
+TEST(BaseShaders, BaseMiAndTheLibraryAgree) {
+  SessionOptions o;
+  o.libraryPaths = {kBaseDir};
+  o.includePaths = {kBaseSource};
+  SceneRun run(o);
+  run.text("link \"base.so\"\n$include \"base.mi\"\n");
+  ASSERT_TRUE(run.errors().empty()) << run.errors().front();
+  size_t declared = 0;
+  for (const auto& [name, declaration] : run.db().declarations()) {
+    ++declared;
+    run.text("shader \"probe_" + name + "\" \"" + name + "\" ()\n", "probe.mi");
+    mi::ShaderCall ref;
+    ref.kind = mi::ShaderCall::Kind::Reference;
+    ref.name = "probe_" + name;
+    plugins::BoundList bound;
+    EXPECT_TRUE(run.session->shaders().bind({ref}, bound)) << name;
+  }
+  EXPECT_TRUE(run.errors().empty()) << run.errors().front();
+  EXPECT_GE(declared, 3u);
+}
+
+}  // namespace
+}  // namespace sandray::test
