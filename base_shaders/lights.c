@@ -1,6 +1,8 @@
-/* mib_light_point: a point light of one color with no distance falloff unless `atten` asks
- * for a linear one between `start` and `stop`; with `shadow`, occluders dim it down to
- * `factor` of its color (0: black shadows), through their shadow shaders when they have one. */
+/* The base lights: mib_light_point (no distance falloff unless `atten` asks for a linear one
+ * between `start` and `stop`), mib_light_spot (the same, inside a cone that fades from the
+ * `cone` cosine out to the light's `spread` cosine) and mib_light_infinite (a direction, no
+ * position). With `shadow`, occluders dim each down to `factor` of its colour (0: black
+ * shadows), through their shadow shaders when they have one. */
 #include <shader.h>
 
 struct mib_light_point_params {
@@ -11,36 +13,88 @@ struct mib_light_point_params {
     miScalar start, stop;
 };
 
+struct mib_light_spot_params {
+    miColor color;
+    miBoolean shadow;
+    miScalar factor;
+    miBoolean atten;
+    miScalar start, stop;
+    miScalar cone;
+};
+
+struct mib_light_infinite_params {
+    miColor color;
+    miBoolean shadow;
+    miScalar factor;
+};
+
+static void scale(miColor* c, miScalar t) {
+    c->r *= t;
+    c->g *= t;
+    c->b *= t;
+}
+
+/* Linear falloff: false beyond `stop`. */
+static miBoolean attenuate(miColor* result, const miState* state, miScalar start, miScalar stop) {
+    if (state->dist >= stop) return miFALSE;
+    if (state->dist > start && stop - start > 1e-6f) scale(result, 1 - (miScalar)(state->dist - start) / (stop - start));
+    return miTRUE;
+}
+
+/* Shadows down to `factor`; false for a black shadow. */
+static miBoolean shadow(miColor* result, miState* state, miScalar factor) {
+    miColor filter = {1, 1, 1, 1};
+    if (factor >= 1) return miTRUE;
+    if (!mi_trace_shadow(&filter, state) || (filter.r <= 0 && filter.g <= 0 && filter.b <= 0)) {
+        if (factor <= 0) return miFALSE;
+        scale(result, factor);
+        return miTRUE;
+    }
+    result->r *= factor + (1 - factor) * filter.r;
+    result->g *= factor + (1 - factor) * filter.g;
+    result->b *= factor + (1 - factor) * filter.b;
+    return miTRUE;
+}
+
 DLLEXPORT int mib_light_point_version(void) { return 1; }
 
 DLLEXPORT miBoolean mib_light_point(miColor* result, miState* state, struct mib_light_point_params* p) {
     *result = *mi_eval_color(&p->color);
-    if (*mi_eval_boolean(&p->atten)) {
-        miScalar start = *mi_eval_scalar(&p->start), stop = *mi_eval_scalar(&p->stop);
-        if (state->dist >= stop) return miFALSE;
-        if (state->dist > start && stop - start > 1e-6f) {
-            miScalar t = 1 - (miScalar)(state->dist - start) / (stop - start);
-            result->r *= t;
-            result->g *= t;
-            result->b *= t;
-        }
-    }
-    if (*mi_eval_boolean(&p->shadow)) {
-        miScalar factor = *mi_eval_scalar(&p->factor);
-        if (factor < 1) {
-            miColor filter = {1, 1, 1, 1};
-            if (!mi_trace_shadow(&filter, state) || (filter.r <= 0 && filter.g <= 0 && filter.b <= 0)) {
-                if (factor <= 0) return miFALSE;
-                result->r *= factor;
-                result->g *= factor;
-                result->b *= factor;
-            } else {
-                miScalar keep = 1 - factor;
-                result->r *= factor + keep * filter.r;
-                result->g *= factor + keep * filter.g;
-                result->b *= factor + keep * filter.b;
-            }
-        }
-    }
+    if (*mi_eval_boolean(&p->atten) && !attenuate(result, state, *mi_eval_scalar(&p->start), *mi_eval_scalar(&p->stop)))
+        return miFALSE;
+    if (*mi_eval_boolean(&p->shadow)) return shadow(result, state, *mi_eval_scalar(&p->factor));
+    return miTRUE;
+}
+
+DLLEXPORT int mib_light_spot_version(void) { return 1; }
+
+DLLEXPORT miBoolean mib_light_spot(miColor* result, miState* state, struct mib_light_spot_params* p) {
+    miTag light;
+    miVector axis, dir;
+    miScalar spread = 0, cone, d;
+    *result = *mi_eval_color(&p->color);
+    if (state->type != miRAY_LIGHT) return miTRUE; /* seen directly (a visible area light) */
+    /* The cone: the light's direction and spread, against the ray from the light, in light space. */
+    light = ((const miInstance*)mi_db_access(state->light_instance))->item;
+    mi_db_unpin(state->light_instance);
+    if (!mi_query(miQ_LIGHT_DIRECTION, state, light, &axis) || !mi_query(miQ_LIGHT_SPREAD, state, light, &spread))
+        return miFALSE;
+    mi_vector_to_light(state, &dir, &state->dir);
+    mi_vector_normalize(&dir);
+    d = mi_vector_dot(&dir, &axis);
+    if (d <= 0 || d < spread) return miFALSE;
+    cone = *mi_eval_scalar(&p->cone);
+    if (d < cone && cone - spread > 1e-6f) scale(result, 1 - (cone - d) / (cone - spread));
+    if (*mi_eval_boolean(&p->atten) && !attenuate(result, state, *mi_eval_scalar(&p->start), *mi_eval_scalar(&p->stop)))
+        return miFALSE;
+    if (*mi_eval_boolean(&p->shadow)) return shadow(result, state, *mi_eval_scalar(&p->factor));
+    return miTRUE;
+}
+
+DLLEXPORT int mib_light_infinite_version(void) { return 1; }
+
+DLLEXPORT miBoolean mib_light_infinite(miColor* result, miState* state, struct mib_light_infinite_params* p) {
+    *result = *mi_eval_color(&p->color);
+    if (*mi_eval_boolean(&p->shadow)) return shadow(result, state, *mi_eval_scalar(&p->factor));
     return miTRUE;
 }

@@ -1,6 +1,6 @@
 // The base shader library against closed forms: mib_light_point (no falloff, linear
-// attenuation, shadow factor) lighting mib_illum_lambert and mib_illum_phong on a plane,
-// and base.mi against the compiled base.so.
+// attenuation, shadow factor), mib_light_spot (cone) and mib_light_infinite lighting
+// mib_illum_lambert and mib_illum_phong on a plane, and base.mi against the compiled base.so.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,13 +26,13 @@ struct BaseScene {
   }()};
   render::Renderer renderer{run.session->shaders()};
   BaseScene(const std::string& material, const std::string& light, const std::string& extra = "",
-            const std::string& members = "") {
+            const std::string& members = "", const std::string& placement = "origin 0 0 0") {
     run.session->builder().setRenderHandler(&renderer);
     run.text("link \"base.so\"\n$include \"base.mi\"\n"
              "options \"opt\" samples 0 0 end options\n"
              "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 32 32 end camera\n"
              "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -10 1 end instance\n"
-             "light \"l\" " + light + " origin 0 0 0 end light\n"
+             "light \"l\" " + light + " " + placement + " end light\n"
              "instance \"l_i\" \"l\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -2 1 end instance\n"
              "material \"m\" " + material + " end material\n"
              "object \"plane\" group -4 -4 0 4 -4 0 4 4 0 -4 4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
@@ -126,6 +126,31 @@ TEST(BaseShaders, ExclusiveModeSkipsTheListedLights) {
             1e-6);
 }
 
+// A spot light pointing down: full inside the `cone` cosine (20 degrees), fading linearly in
+// the cosine to nothing at the light's `spread` (30 degrees).
+TEST(BaseShaders, SpotLightFadesBetweenItsConeAndSpread) {
+  const double cone = std::cos(20 * M_PI / 180), spread = std::cos(30 * M_PI / 180);
+  BaseScene s(kLambert, "\"mib_light_spot\" (\"color\" 0.8 0.6 0.4, \"cone\" " + std::to_string(cone) + ")", "", "",
+              "origin 0 0 0 direction 0 0 -1 spread " + std::to_string(spread));
+  ASSERT_TRUE(s.run.errors().empty()) << s.run.errors().front();
+  EXPECT_LT(s.worst([&](double, double, double, double c, double e[3]) {
+              // Straight down, the cosine off the spot's axis is the cosine at the plane.
+              double t = c >= cone ? 1 : c <= spread ? 0 : 1 - (cone - c) / (cone - spread);
+              for (int k = 0; k < 3; ++k) e[k] = kAmbient[k] + kDiffuse[k] * kColor[k] * c * t;
+            }),
+            1e-4);
+}
+
+// An infinite light along (0, -1, -1): the same cosine, 1 / sqrt(2), everywhere.
+TEST(BaseShaders, InfiniteLightIsTheSameEverywhere) {
+  BaseScene s(kLambert, "\"mib_light_infinite\" (\"color\" 0.8 0.6 0.4, \"shadow\" on)", "", "", "direction 0 -1 -1");
+  ASSERT_TRUE(s.run.errors().empty()) << s.run.errors().front();
+  EXPECT_LT(s.worst([](double, double, double, double, double e[3]) {
+              for (int k = 0; k < 3; ++k) e[k] = kAmbient[k] + kDiffuse[k] * kColor[k] / std::sqrt(2.0);
+            }),
+            1e-4);
+}
+
 // Every shader base.mi declares is exported by base.so with the declared version (the
 // host's version handshake refuses a mismatch when it binds the shader).
 TEST(BaseShaders, BaseMiAndTheLibraryAgree) {
@@ -146,7 +171,7 @@ TEST(BaseShaders, BaseMiAndTheLibraryAgree) {
     EXPECT_TRUE(run.session->shaders().bind({ref}, bound)) << name;
   }
   EXPECT_TRUE(run.errors().empty()) << run.errors().front();
-  EXPECT_GE(declared, 3u);
+  EXPECT_GE(declared, 5u);
 }
 
 }  // namespace
