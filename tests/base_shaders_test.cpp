@@ -151,6 +151,83 @@ TEST(BaseShaders, InfiniteLightIsTheSameEverywhere) {
             1e-4);
 }
 
+// An 8 x 8 orthographic view down onto z = 0 of what `scene` adds, the base library read.
+std::vector<float> renderDown(const std::string& scene, const std::string& camera = "") {
+  SessionOptions o;
+  o.libraryPaths = {kBaseDir};
+  o.includePaths = {kBaseSource};
+  SceneRun run(o);
+  render::Renderer renderer(run.session->shaders());
+  run.session->builder().setRenderHandler(&renderer);
+  run.text("link \"base.so\"\n$include \"base.mi\"\n"
+           "options \"opt\" samples 0 0 end options\n"
+           "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 8 8 " + camera + " end camera\n"
+           "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -10 1 end instance\n"
+           "object \"up\" group -4 -4 0 4 -4 0 4 4 0 -4 4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+           "object \"down\" group -4 -4 0 -4 4 0 4 4 0 4 -4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n" + scene);
+  EXPECT_TRUE(run.errors().empty()) << run.errors().front();
+  return renderer.image().pixels;
+}
+
+void expectColor(const std::vector<float>& im, float r, float g, float b, float a) {
+  ASSERT_EQ(im.size(), 8u * 8 * 4);
+  const float* p = &im[(4 * 8 + 4) * 4];
+  EXPECT_NEAR(p[0], r, 1e-6);
+  EXPECT_NEAR(p[1], g, 1e-6);
+  EXPECT_NEAR(p[2], b, 1e-6);
+  EXPECT_NEAR(p[3], a, 1e-6);
+}
+
+TEST(BaseShaders, TwosidedPicksBySide) {
+  const std::string material = "material \"m\" \"mib_twosided\" (\"front\" 1 0 0 1, \"back\" 0 0 1 1) end material\n";
+  expectColor(renderDown(material + "instance \"i\" \"up\" material \"m\" end instance\n"
+                         "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n"),
+              1, 0, 0, 1);
+  expectColor(renderDown(material + "instance \"i\" \"down\" material \"m\" end instance\n"
+                         "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n"),
+              0, 0, 1, 1);
+}
+
+// A pane 1 above a green floor: transparency 0.25 lets a quarter of the floor through the red
+// input; opacity 0.25 keeps a quarter of the input.
+TEST(BaseShaders, TransparencyAndOpacityBlendWithWhatIsBehind) {
+  auto pane = [](const std::string& shader) {
+    return "material \"floor\" \"mib_twosided\" (\"front\" 0 1 0 1, \"back\" 0 1 0 1) end material\n"
+           "material \"pane\" " + shader + " end material\n"
+           "instance \"f\" \"up\" material \"floor\" end instance\n"
+           "instance \"p\" \"up\" material \"pane\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 1 end instance\n"
+           "instgroup \"root\" \"cam_i\" \"f\" \"p\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n";
+  };
+  expectColor(renderDown(pane("\"mib_transparency\" (\"input\" 1 0 0 1, \"transp\" 0.25 0.25 0.25 0.25)")), 0.75f,
+              0.25f, 0, 1);
+  expectColor(renderDown(pane("\"mib_opacity\" (\"input\" 1 0 0 1, \"opacity\" 0.25 0.25 0.25 0.25)")), 0.25f, 0.75f,
+              0, 1);
+}
+
+// Straight down onto a floor, the mirror direction is straight up, into the environment.
+TEST(BaseShaders, ReflectBlendsTheReflectionIn) {
+  const std::string sky = "environment \"mib_twosided\" (\"front\" 0 0 1 1, \"back\" 0 0 1 1)";
+  for (const char* notrace : {"off", "on"})
+    expectColor(renderDown("material \"m\" \"mib_reflect\" (\"input\" 1 0 0 1, \"reflect\" 0.5 0.5 0.5 0, \"notrace\" " +
+                               std::string(notrace) + ") end material\n"
+                               "instance \"i\" \"up\" material \"m\" end instance\n"
+                               "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n",
+                           sky),
+                0.5f, 0, 0.5f, 1);
+}
+
+TEST(BaseShaders, ColorConversionsSpreadOneNumber) {
+  auto convert = [](const std::string& shader) {
+    return renderDown("material \"m\" \"" + shader + "\" (\"input\" 1 0.5 0.25 0.5, \"factor\" 2) end material\n"
+                      "instance \"i\" \"up\" material \"m\" end instance\n"
+                      "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n");
+  };
+  const float intensity = 2 * (0.299f * 1 + 0.587f * 0.5f + 0.114f * 0.25f), average = 2 * 1.75f / 3;
+  expectColor(convert("mib_color_alpha"), 1, 1, 1, 1);
+  expectColor(convert("mib_color_average"), average, average, average, average);
+  expectColor(convert("mib_color_intensity"), intensity, intensity, intensity, intensity);
+}
+
 // Every shader base.mi declares is exported by base.so with the declared version (the
 // host's version handshake refuses a mismatch when it binds the shader).
 TEST(BaseShaders, BaseMiAndTheLibraryAgree) {
@@ -171,7 +248,7 @@ TEST(BaseShaders, BaseMiAndTheLibraryAgree) {
     EXPECT_TRUE(run.session->shaders().bind({ref}, bound)) << name;
   }
   EXPECT_TRUE(run.errors().empty()) << run.errors().front();
-  EXPECT_GE(declared, 5u);
+  EXPECT_GE(declared, 12u);
 }
 
 }  // namespace

@@ -1,0 +1,74 @@
+/* Sample compositing: blend an input colour with what a reflected or transparency ray
+ * brings (mib_reflect, mib_transparency, mib_opacity), pick by side (mib_twosided). Each
+ * weight is per channel, alpha included; a weight of 0 casts no ray at all. */
+#include <shader.h>
+
+struct mib_reflect_params { miColor input, reflect; miBoolean notrace; };
+struct mib_transparency_params { miColor input, transp; };
+struct mib_opacity_params { miColor input, opacity; };
+struct mib_twosided_params { miColor front, back; };
+
+static int is_black(const miColor* c) { return c->r == 0 && c->g == 0 && c->b == 0 && c->a == 0; }
+
+/* result = traced * weight + input * (1 - weight), per channel. */
+static void blend(miColor* result, const miColor* traced, const miColor* weight, const miColor* input) {
+    result->r = traced->r * weight->r + input->r * (1 - weight->r);
+    result->g = traced->g * weight->g + input->g * (1 - weight->g);
+    result->b = traced->b * weight->b + input->b * (1 - weight->b);
+    result->a = traced->a * weight->a + input->a * (1 - weight->a);
+}
+
+DLLEXPORT int mib_reflect_version(void) { return 2; }
+
+DLLEXPORT miBoolean mib_reflect(miColor* result, miState* state, struct mib_reflect_params* p) {
+    const miColor* weight = mi_eval_color(&p->reflect);
+    miColor traced = {0, 0, 0, 0};
+    miVector dir;
+    if (is_black(weight)) {
+        *result = *mi_eval_color(&p->input);
+        return miTRUE;
+    }
+    /* A reflection ray, or (notrace, or beyond the trace depth) the environment. */
+    mi_reflection_dir(&dir, state);
+    if (*mi_eval_boolean(&p->notrace) || !mi_trace_reflection(&traced, state, &dir))
+        if (!mi_trace_environment(&traced, state, &dir)) traced.r = traced.g = traced.b = traced.a = 0;
+    blend(result, &traced, weight, mi_eval_color(&p->input));
+    return miTRUE;
+}
+
+DLLEXPORT int mib_transparency_version(void) { return 2; }
+
+DLLEXPORT miBoolean mib_transparency(miColor* result, miState* state, struct mib_transparency_params* p) {
+    const miColor* weight = mi_eval_color(&p->transp);
+    miColor traced = {0, 0, 0, 0};
+    if (is_black(weight)) {
+        *result = *mi_eval_color(&p->input);
+        return miTRUE;
+    }
+    if (!mi_trace_transparent(&traced, state)) traced.r = traced.g = traced.b = traced.a = 0;
+    blend(result, &traced, weight, mi_eval_color(&p->input));
+    return miTRUE;
+}
+
+DLLEXPORT int mib_opacity_version(void) { return 1; }
+
+/* The input where opaque, what is behind where not: an opacity of o lets 1 - o through. */
+DLLEXPORT miBoolean mib_opacity(miColor* result, miState* state, struct mib_opacity_params* p) {
+    const miColor* opacity = mi_eval_color(&p->opacity);
+    miColor through = {1 - opacity->r, 1 - opacity->g, 1 - opacity->b, 1 - opacity->a};
+    miColor traced = {0, 0, 0, 0};
+    if (is_black(&through)) {
+        *result = *mi_eval_color(&p->input);
+        return miTRUE;
+    }
+    if (!mi_trace_transparent(&traced, state)) traced.r = traced.g = traced.b = traced.a = 0;
+    blend(result, &traced, &through, mi_eval_color(&p->input));
+    return miTRUE;
+}
+
+DLLEXPORT int mib_twosided_version(void) { return 1; }
+
+DLLEXPORT miBoolean mib_twosided(miColor* result, miState* state, struct mib_twosided_params* p) {
+    *result = *mi_eval_color(state->inv_normal ? &p->back : &p->front);
+    return miTRUE;
+}
