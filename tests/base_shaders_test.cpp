@@ -6,6 +6,11 @@
 #include <cmath>
 #include <functional>
 
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "render/image_writer.h"
 #include "render/renderer.h"
 #include "test_support.h"
 
@@ -164,7 +169,10 @@ std::vector<float> renderDown(const std::string& scene, const std::string& camer
            "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 8 8 " + camera + " end camera\n"
            "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -10 1 end instance\n"
            "object \"up\" group -4 -4 0 4 -4 0 4 4 0 -4 4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
-           "object \"down\" group -4 -4 0 -4 4 0 4 4 0 4 -4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n" + scene);
+           "object \"down\" group -4 -4 0 -4 4 0 4 4 0 4 -4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+           // texture space 0 from -0.5 to 1.5 across the view: pixel x has u = (x + 0.5) / 4 - 0.5
+           "object \"uv\" group -4 -4 0 4 -4 0 4 4 0 -4 4 0  -0.5 -0.5 0 1.5 -0.5 0 1.5 1.5 0 -0.5 1.5 0\n"
+           "  v 0 t 4 v 1 t 5 v 2 t 6 v 3 t 7 c 0 1 2 3 end group end object\n" + scene);
   EXPECT_TRUE(run.errors().empty()) << run.errors().front();
   return renderer.image().pixels;
 }
@@ -228,6 +236,116 @@ TEST(BaseShaders, ColorConversionsSpreadOneNumber) {
   expectColor(convert("mib_color_intensity"), intensity, intensity, intensity, intensity);
 }
 
+const float* at(const std::vector<float>& im, int x, int y) { return &im[(size_t(y) * 8 + x) * 4]; }
+
+const char* kChecker = "\"xsize\" 0.5, \"ysize\" 0.5, \"zsize\" 0.5, "
+                       "\"color000\" 0 0 0 1, \"color001\" 0 0 1 1, \"color010\" 0 1 0 1, \"color011\" 0 1 1 1, "
+                       "\"color100\" 1 0 0 1, \"color101\" 1 0 1 1, \"color110\" 1 1 0 1, \"color111\" 1 1 1 1";
+
+// Texture space 0 through mib_texture_vector into the checkerboard: which eighth of the unit
+// cube (x, y, z below or above their sizes) picks the colour; the pattern repeats.
+TEST(BaseShaders, CheckerboardOfTextureSpaceZero) {
+  std::vector<float> im = renderDown("shader \"coords\" \"mib_texture_vector\" (\"select\" 0)\n"
+                                     "material \"m\" \"mib_texture_checkerboard\" (\"coord\" = \"coords\", " +
+                                     std::string(kChecker) + ") end material\n"
+                                     "instance \"i\" \"uv\" material \"m\" end instance\n"
+                                     "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n");
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      float u = (x + 0.5f) / 4 - 0.5f, v = (y + 0.5f) / 4 - 0.5f;
+      bool ux = u - std::floor(u) >= 0.5f, vy = v - std::floor(v) >= 0.5f;
+      EXPECT_FLOAT_EQ(at(im, x, y)[0], ux ? 1.0f : 0.0f) << x << "," << y;
+      EXPECT_FLOAT_EQ(at(im, x, y)[1], vy ? 1.0f : 0.0f) << x << "," << y;
+      EXPECT_FLOAT_EQ(at(im, x, y)[2], 0.0f);
+    }
+}
+
+// The point in world or object space, projected to xy: the instance shifts object space by
+// 0.25 in x, which moves pixel centres (at k + 0.5) across the checker's 0.6 boundary.
+TEST(BaseShaders, TextureVectorPicksTheSpace) {
+  auto render = [](int space) {
+    return renderDown("shader \"coords\" \"mib_texture_vector\" (\"select\" -1, \"selspace\" " + std::to_string(space) +
+                      ", \"project\" 2)\n"
+                      "material \"m\" \"mib_texture_checkerboard\" (\"coord\" = \"coords\", \"xsize\" 0.6, \"ysize\" 0.6, "
+                      "\"zsize\" 0.6, \"color000\" 0 0 0 1, \"color100\" 1 0 0 1) end material\n"
+                      "instance \"i\" \"up\" material \"m\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0.25 0 0 1 end instance\n"
+                      "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n");
+  };
+  EXPECT_FLOAT_EQ(at(render(2), 4, 4)[0], 0.0f);  // world x 0.5: below 0.6
+  EXPECT_FLOAT_EQ(at(render(1), 4, 4)[0], 1.0f);  // object x 0.75: above
+}
+
+TEST(BaseShaders, PolkadotsAndPolkaspheres) {
+  for (const char* shader : {"mib_texture_polkadot", "mib_texture_polkasphere"}) {
+    std::vector<float> im = renderDown("shader \"coords\" \"mib_texture_vector\" (\"select\" 0)\n"
+                                       "material \"m\" \"" + std::string(shader) + "\" (\"coord\" = \"coords\", \"radius\" 0.3, "
+                                       "\"fgcolor\" 1 1 1 1, \"bgcolor\" 0 0 0 1) end material\n"
+                                       "instance \"i\" \"uv\" material \"m\" end instance\n"
+                                       "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n");
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 8; ++x) {
+        float u = (x + 0.5f) / 4 - 0.5f, v = (y + 0.5f) / 4 - 0.5f;
+        float du = u - std::floor(u) - 0.5f, dv = v - std::floor(v) - 0.5f;
+        // texture space 0 has z = 0, half a cell below the sphere's centre
+        float dz = std::string(shader) == "mib_texture_polkasphere" ? -0.5f : 0.0f;
+        bool inside = du * du + dv * dv + dz * dz < 0.09f;
+        EXPECT_FLOAT_EQ(at(im, x, y)[0], inside ? 1.0f : 0.0f) << shader << " " << x << "," << y;
+      }
+  }
+}
+
+// An image at texture space 0: the texels of a 2 x 2 image inside [0, 1), nothing outside;
+// mib_texture_lookup2 repeats it `factor` times.
+TEST(BaseShaders, TextureLookupsReadTheImageInsideTheUnitSquare) {
+  std::string file = "/tmp/sandray_base_texture_" + std::to_string(::getpid()) + ".exr";
+  render::ImageBuffer texels;
+  texels.width = texels.height = 2;
+  texels.pixels = {1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1, 1, 1, 1, 1};  // bottom row red green, top blue white
+  render::OutputSettings out;
+  out.dataType = "rgba_fp";
+  out.path = file;
+  std::string error;
+  ASSERT_TRUE(render::writeImage(texels, out, error)) << error;
+  std::vector<float> im = renderDown("color texture \"t\" \"" + file + "\"\n"
+                                     "shader \"coords\" \"mib_texture_vector\" (\"select\" 0)\n"
+                                     "material \"m\" \"mib_texture_lookup\" (\"tex\" \"t\", \"coord\" = \"coords\") end material\n"
+                                     "instance \"i\" \"uv\" material \"m\" end instance\n"
+                                     "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n");
+  // Bilinear between texel centres (0.25, 0.75), repeating: the lookup's closed form.
+  auto bilinear = [&](float u, float v, int k) {
+    auto axis = [](float t, int& i0, int& i1, float& w1) {
+      float x = t * 2 - 0.5f, f = std::floor(x);
+      w1 = x - f;
+      i0 = ((int(f) % 2) + 2) % 2;
+      i1 = (i0 + 1) % 2;
+    };
+    int u0, u1, v0, v1;
+    float wu, wv;
+    axis(u, u0, u1, wu);
+    axis(v, v0, v1, wv);
+    auto texel = [&](int i, int j) { return texels.pixels[size_t(j * 2 + i) * 4 + k]; };
+    return (1 - wu) * (1 - wv) * texel(u0, v0) + wu * (1 - wv) * texel(u1, v0) + (1 - wu) * wv * texel(u0, v1) +
+           wu * wv * texel(u1, v1);
+  };
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      float u = (x + 0.5f) / 4 - 0.5f, v = (y + 0.5f) / 4 - 0.5f;
+      bool inside = u >= 0 && u < 1 && v >= 0 && v < 1;
+      for (int k = 0; k < 4; ++k)
+        EXPECT_NEAR(at(im, x, y)[k], inside ? bilinear(u, v, k) : 0.0f, 1e-5) << x << "," << y << " " << k;
+    }
+  std::vector<float> twice = renderDown("color texture \"t\" \"" + file + "\"\n"
+                                        "material \"m\" \"mib_texture_lookup2\" (\"tex\" \"t\", \"factor\" 2) end material\n"
+                                        "instance \"i\" \"uv\" material \"m\" end instance\n"
+                                        "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n");
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      float u = 2 * ((x + 0.5f) / 4 - 0.5f), v = 2 * ((y + 0.5f) / 4 - 0.5f);
+      EXPECT_NEAR(at(twice, x, y)[0], bilinear(u - std::floor(u), v - std::floor(v), 0), 1e-5) << x << "," << y;
+    }
+  std::remove(file.c_str());
+}
+
 // Every shader base.mi declares is exported by base.so with the declared version (the
 // host's version handshake refuses a mismatch when it binds the shader).
 TEST(BaseShaders, BaseMiAndTheLibraryAgree) {
@@ -248,7 +366,7 @@ TEST(BaseShaders, BaseMiAndTheLibraryAgree) {
     EXPECT_TRUE(run.session->shaders().bind({ref}, bound)) << name;
   }
   EXPECT_TRUE(run.errors().empty()) << run.errors().front();
-  EXPECT_GE(declared, 12u);
+  EXPECT_GE(declared, 18u);
 }
 
 }  // namespace

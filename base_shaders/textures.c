@@ -1,0 +1,143 @@
+/* Texture space and image lookups: mib_texture_vector (which vector a texture starts from,
+ * in which space, projected how), mib_texture_lookup (an image at a coordinate, nothing
+ * outside [0, 1)), mib_texture_lookup2 (an image at texture space 0 repeated `factor` times),
+ * and the procedural mib_texture_checkerboard, mib_texture_polkadot, mib_texture_polkasphere. */
+#include <math.h>
+#include <shader.h>
+
+struct mib_texture_vector_params { miInteger select, selspace, vertex, project; };
+struct mib_texture_lookup_params { miTag tex; miVector coord; };
+struct mib_texture_lookup2_params { miTag tex; miScalar factor; };
+struct mib_texture_checkerboard_params {
+    miVector coord;
+    miScalar xsize, ysize, zsize;
+    miColor color[8]; /* color000 .. color111: x, y, z below (0) or above (1) their size */
+};
+struct mib_texture_polkadot_params { miVector coord; miScalar radius; miColor fgcolor, bgcolor; };
+
+static miScalar fraction(miScalar v) { return v - (miScalar)floor(v); }
+
+DLLEXPORT int mib_texture_vector_version(void) { return 2; }
+
+/* select: >= 0 texture space, -1 point, -2 normal, -4 ray direction, -11 state->tex.
+ * selspace: 0 internal (= world in sandray), 1 object, 2 world, 3 camera.
+ * project: 0 none, 2 xy, 3 xz, 4 yz. What is not listed is not built yet and says so. */
+DLLEXPORT miBoolean mib_texture_vector(miVector* result, miState* state, struct mib_texture_vector_params* p) {
+    miInteger select = *mi_eval_integer(&p->select), space = *mi_eval_integer(&p->selspace);
+    miInteger project = *mi_eval_integer(&p->project), vertex = *mi_eval_integer(&p->vertex);
+    int is_point = 0, is_normal = 0;
+    miVector v;
+    if (vertex != 0) mi_warning("mib_texture_vector: vertex %d (a vertex's own value) is not built yet; interpolated instead", vertex);
+    if (select >= 0) {
+        if (!state->tex_list) {
+            result->x = result->y = result->z = 0;
+            return miFALSE;
+        }
+        v = state->tex_list[select];
+    } else if (select == -1) {
+        v = state->point;
+        is_point = 1;
+    } else if (select == -2) {
+        v = state->normal;
+        is_normal = 1;
+    } else if (select == -4) {
+        v = state->dir;
+    } else if (select == -11) {
+        v = state->tex;
+    } else {
+        mi_warning("mib_texture_vector: select %d is not built yet", select);
+        result->x = result->y = result->z = 0;
+        return miFALSE;
+    }
+    /* Spaces apply to points, normals and directions, not to texture coordinates. */
+    if (select < 0 && select != -11 && (space == 1 || space == 3)) {
+        miVector out = v;
+        if (space == 1) {
+            if (is_point) mi_point_to_object(state, &out, &v);
+            else if (is_normal) mi_normal_to_object(state, &out, &v);
+            else mi_vector_to_object(state, &out, &v);
+        } else {
+            if (is_point) mi_point_to_camera(state, &out, &v);
+            else if (is_normal) mi_normal_to_camera(state, &out, &v);
+            else mi_vector_to_camera(state, &out, &v);
+        }
+        v = out;
+    } else if (space > 3) {
+        mi_warning("mib_texture_vector: selspace %d is not built yet; internal space instead", space);
+    }
+    switch (project) {
+        case 0: *result = v; break;
+        case 2: result->x = v.x; result->y = v.y; result->z = 0; break;
+        case 3: result->x = v.x; result->y = v.z; result->z = 0; break;
+        case 4: result->x = v.y; result->y = v.z; result->z = 0; break;
+        default:
+            mi_warning("mib_texture_vector: project %d is not built yet; no projection", project);
+            *result = v;
+            break;
+    }
+    state->tex = *result;
+    return miTRUE;
+}
+
+DLLEXPORT int mib_texture_lookup_version(void) { return 1; }
+
+DLLEXPORT miBoolean mib_texture_lookup(miColor* result, miState* state, struct mib_texture_lookup_params* p) {
+    miTag tex = *mi_eval_tag(&p->tex);
+    miVector* coord = mi_eval_vector(&p->coord);
+    if (tex && coord->x >= 0 && coord->x < 1 && coord->y >= 0 && coord->y < 1 &&
+        mi_lookup_color_texture(result, state, tex, coord))
+        return miTRUE;
+    result->r = result->g = result->b = result->a = 0;
+    return miFALSE;
+}
+
+DLLEXPORT int mib_texture_lookup2_version(void) { return 1; }
+
+DLLEXPORT miBoolean mib_texture_lookup2(miColor* result, miState* state, struct mib_texture_lookup2_params* p) {
+    miTag tex = *mi_eval_tag(&p->tex);
+    miScalar factor = *mi_eval_scalar(&p->factor);
+    miVector coord;
+    if (!tex || !state->tex_list) {
+        result->r = result->g = result->b = result->a = 0;
+        return miFALSE;
+    }
+    coord.x = fraction(state->tex_list[0].x * factor);
+    coord.y = fraction(state->tex_list[0].y * factor);
+    coord.z = 0;
+    return mi_lookup_color_texture(result, state, tex, &coord);
+}
+
+DLLEXPORT int mib_texture_checkerboard_version(void) { return 1; }
+
+DLLEXPORT miBoolean mib_texture_checkerboard(miColor* result, miState* state, struct mib_texture_checkerboard_params* p) {
+    miVector* c = mi_eval_vector(&p->coord);
+    int x = fraction(c->x) >= *mi_eval_scalar(&p->xsize);
+    int y = fraction(c->y) >= *mi_eval_scalar(&p->ysize);
+    int z = fraction(c->z) >= *mi_eval_scalar(&p->zsize);
+    (void)state;
+    *result = *mi_eval_color(&p->color[4 * x + 2 * y + z]);
+    return miTRUE;
+}
+
+DLLEXPORT int mib_texture_polkadot_version(void) { return 1; }
+
+/* A dot of `radius` in the middle of each unit square of the coordinate's x y. */
+DLLEXPORT miBoolean mib_texture_polkadot(miColor* result, miState* state, struct mib_texture_polkadot_params* p) {
+    miVector* c = mi_eval_vector(&p->coord);
+    miScalar r = *mi_eval_scalar(&p->radius), dx = fraction(c->x) - 0.5f, dy = fraction(c->y) - 0.5f;
+    (void)state;
+    *result = *mi_eval_color(dx * dx + dy * dy < r * r ? &p->fgcolor : &p->bgcolor);
+    return miTRUE;
+}
+
+DLLEXPORT int mib_texture_polkasphere_version(void) { return 1; }
+
+/* A sphere of `radius` in the middle of each unit cube. */
+DLLEXPORT miBoolean mib_texture_polkasphere(miColor* result, miState* state, struct mib_texture_polkadot_params* p) {
+    miVector* c = mi_eval_vector(&p->coord);
+    miScalar r = *mi_eval_scalar(&p->radius);
+    miScalar dx = fraction(c->x) - 0.5f, dy = fraction(c->y) - 0.5f, dz = fraction(c->z) - 0.5f;
+    (void)state;
+    *result = *mi_eval_color(dx * dx + dy * dy + dz * dz < r * r ? &p->fgcolor : &p->bgcolor);
+    return miTRUE;
+}
