@@ -1,9 +1,11 @@
-/* Sample compositing: blend an input colour with what a reflected or transparency ray
- * brings (mib_reflect, mib_transparency, mib_opacity), pick by side (mib_twosided). Each
- * weight is per channel, alpha included; a weight of 0 casts no ray at all. */
+/* Sample compositing: blend an input colour with what a reflected, refracted or transparency
+ * ray brings (mib_reflect, mib_refract, mib_transparency, mib_opacity), pick by side
+ * (mib_twosided), or go on as if nothing was hit (mib_continue). Each weight is per channel,
+ * alpha included; a weight of 0 casts no ray at all. */
 #include <shader.h>
 
 struct mib_reflect_params { miColor input, reflect; miBoolean notrace; };
+struct mib_refract_params { miColor input, refract; miScalar ior; };
 struct mib_transparency_params { miColor input, transp; };
 struct mib_opacity_params { miColor input, opacity; };
 struct mib_twosided_params { miColor front, back; };
@@ -34,6 +36,37 @@ DLLEXPORT miBoolean mib_reflect(miColor* result, miState* state, struct mib_refl
         if (!mi_trace_environment(&traced, state, &dir)) traced.r = traced.g = traced.b = traced.a = 0;
     blend(result, &traced, weight, mi_eval_color(&p->input));
     return miTRUE;
+}
+
+DLLEXPORT int mib_refract_version(void) { return 2; }
+
+/* `ior` is the ratio of the indices, entered over left (0 means 1: plain transparency); total
+ * internal reflection reflects instead. */
+DLLEXPORT miBoolean mib_refract(miColor* result, miState* state, struct mib_refract_params* p) {
+    const miColor* weight = mi_eval_color(&p->refract);
+    miScalar ior = *mi_eval_scalar(&p->ior);
+    miColor traced = {0, 0, 0, 0};
+    miVector dir;
+    miBoolean ok;
+    if (is_black(weight)) {
+        *result = *mi_eval_color(&p->input);
+        return miTRUE;
+    }
+    if (ior == 0) ior = 1;
+    if (mi_refraction_dir(&dir, state, 1, ior))
+        ok = mi_trace_refraction(&traced, state, &dir);
+    else
+        ok = mi_trace_reflection(&traced, state, &dir); /* dir holds the mirror direction */
+    if (!ok && !mi_trace_environment(&traced, state, &dir)) traced.r = traced.g = traced.b = traced.a = 0;
+    blend(result, &traced, weight, mi_eval_color(&p->input));
+    return miTRUE;
+}
+
+DLLEXPORT int mib_continue_version(void) { return 1; }
+
+DLLEXPORT miBoolean mib_continue(miColor* result, miState* state, void* p) {
+    (void)p;
+    return mi_trace_continue(result, state);
 }
 
 DLLEXPORT int mib_transparency_version(void) { return 2; }

@@ -177,6 +177,8 @@ std::vector<float> renderDown(const std::string& scene, const std::string& camer
   return renderer.image().pixels;
 }
 
+const float* at(const std::vector<float>& im, int x, int y) { return &im[(size_t(y) * 8 + x) * 4]; }
+
 void expectColor(const std::vector<float>& im, float r, float g, float b, float a) {
   ASSERT_EQ(im.size(), 8u * 8 * 4);
   const float* p = &im[(4 * 8 + 4) * 4];
@@ -224,6 +226,41 @@ TEST(BaseShaders, ReflectBlendsTheReflectionIn) {
                 0.5f, 0, 0.5f, 1);
 }
 
+// Straight down through a pane a refracted ray goes on unbent whatever the index: half the
+// green floor under half the red input; mib_continue shows the floor as it is.
+TEST(BaseShaders, RefractAndContinueSeeWhatIsBehind) {
+  auto pane = [](const std::string& shader) {
+    return "material \"floor\" \"mib_twosided\" (\"front\" 0 1 0 1, \"back\" 0 1 0 1) end material\n"
+           "material \"pane\" " + shader + " end material\n"
+           "instance \"f\" \"up\" material \"floor\" end instance\n"
+           "instance \"p\" \"up\" material \"pane\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 1 end instance\n"
+           "instgroup \"root\" \"cam_i\" \"f\" \"p\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n";
+  };
+  expectColor(renderDown(pane("\"mib_refract\" (\"input\" 1 0 0 1, \"refract\" 0.5 0.5 0.5 0.5, \"ior\" 1.33)")), 0.5f,
+              0.5f, 0, 1);
+  expectColor(renderDown(pane("\"mib_continue\" ()")), 0, 1, 0, 1);
+}
+
+// mib_volume as the camera's volume, black fog opaque at 20: a floor 10 away keeps half its
+// colour, the sky is fog; with `lightrays` the light is dimmed by its distance too.
+TEST(BaseShaders, VolumeFogsByDistance) {
+  std::vector<float> eye = renderDown("material \"m\" \"mib_twosided\" (\"front\" 1 1 1 1) end material\n"
+                                      "instance \"i\" \"up\" material \"m\" transform 2 0 0 0 0 2 0 0 0 0 1 0 0 0 0 1 end instance\n"
+                                      "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n",
+                                      "volume \"mib_volume\" (\"color\" 0 0 0, \"max\" 20)");
+  expectColor(eye, 0.5f, 0.5f, 0.5f, 1);
+  EXPECT_FLOAT_EQ(at(eye, 0, 0)[0], 0.0f);  // beyond the floor (half the view): the fog itself
+  EXPECT_FLOAT_EQ(at(eye, 0, 0)[3], 1.0f);
+  std::vector<float> lit = renderDown("light \"l\" \"mib_light_point\" (\"color\" 1 1 1) origin 0 0 2 end light\n"
+                                      "instance \"l_i\" \"l\" end instance\n"
+                                      "material \"m\" \"mib_illum_lambert\" (\"diffuse\" 1 1 1, \"lights\" [\"l_i\"]) end material\n"
+                                      "instance \"i\" \"up\" material \"m\" end instance\n"
+                                      "instgroup \"root\" \"cam_i\" \"l_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n",
+                                      "volume \"mib_volume\" (\"color\" 0 0 0, \"max\" 20, \"lightrays\" on)");
+  const double d = std::sqrt(0.5 * 0.5 * 2 + 4), expected = (2 / d) * (1 - d / 20) * 0.5;
+  EXPECT_NEAR(at(lit, 4, 4)[0], expected, 1e-5);
+}
+
 TEST(BaseShaders, ColorConversionsSpreadOneNumber) {
   auto convert = [](const std::string& shader) {
     return renderDown("material \"m\" \"" + shader + "\" (\"input\" 1 0.5 0.25 0.5, \"factor\" 2) end material\n"
@@ -235,8 +272,6 @@ TEST(BaseShaders, ColorConversionsSpreadOneNumber) {
   expectColor(convert("mib_color_average"), average, average, average, average);
   expectColor(convert("mib_color_intensity"), intensity, intensity, intensity, intensity);
 }
-
-const float* at(const std::vector<float>& im, int x, int y) { return &im[(size_t(y) * 8 + x) * 4]; }
 
 const char* kChecker = "\"xsize\" 0.5, \"ysize\" 0.5, \"zsize\" 0.5, "
                        "\"color000\" 0 0 0 1, \"color001\" 0 0 1 1, \"color010\" 0 1 0 1, \"color011\" 0 1 1 1, "
@@ -366,7 +401,7 @@ TEST(BaseShaders, BaseMiAndTheLibraryAgree) {
     EXPECT_TRUE(run.session->shaders().bind({ref}, bound)) << name;
   }
   EXPECT_TRUE(run.errors().empty()) << run.errors().front();
-  EXPECT_GE(declared, 18u);
+  EXPECT_GE(declared, 21u);
 }
 
 }  // namespace
