@@ -23,9 +23,13 @@ struct mib_illum_phong_params {
 
 /* Everything both share: ambience x ambient into result, diffuse (and, with a specular color,
  * the Phong highlight of `exponent`) from every light of the list. */
-static void illuminate(miColor* result, miState* state, const miColor* diffuse, const miColor* specular,
-                       miScalar exponent, miInteger mode, int n_lights, miTag* lights) {
+static void illuminate(miColor* result, miState* state, const miColor* ambience, const miColor* ambient,
+                       const miColor* diffuse, const miColor* specular, miScalar exponent, miInteger mode,
+                       int n_lights, miTag* lights) {
     int n;
+    result->r = ambience->r * ambient->r;
+    result->g = ambience->g * ambient->g;
+    result->b = ambience->b * ambient->b;
     base_light_list(mode, &n_lights, &lights, state);
     for (n = 0; n < n_lights; ++n) {
         miColor sum = {0, 0, 0, 0}, color;
@@ -70,30 +74,19 @@ static int shades(const miState* state) {
 DLLEXPORT int mib_illum_lambert_version(void) { return 1; }
 
 DLLEXPORT miBoolean mib_illum_lambert(miColor* result, miState* state, struct mib_illum_lambert_params* p) {
-    const miColor *ambience, *ambient;
     if (!shades(state)) return miFALSE;
-    ambience = mi_eval_color(&p->ambience);
-    ambient = mi_eval_color(&p->ambient);
-    result->r = ambience->r * ambient->r;
-    result->g = ambience->g * ambient->g;
-    result->b = ambience->b * ambient->b;
-    illuminate(result, state, mi_eval_color(&p->diffuse), 0, 0, *mi_eval_integer(&p->mode),
-               *mi_eval_integer(&p->n_lights), mi_eval_tag(p->lights) + *mi_eval_integer(&p->i_lights));
+    illuminate(result, state, mi_eval_color(&p->ambience), mi_eval_color(&p->ambient), mi_eval_color(&p->diffuse), 0, 0,
+               *mi_eval_integer(&p->mode), *mi_eval_integer(&p->n_lights),
+               mi_eval_tag(p->lights) + *mi_eval_integer(&p->i_lights));
     return miTRUE;
 }
 
 DLLEXPORT int mib_illum_phong_version(void) { return 1; }
 
 DLLEXPORT miBoolean mib_illum_phong(miColor* result, miState* state, struct mib_illum_phong_params* p) {
-    const miColor *ambience, *ambient;
     if (!shades(state)) return miFALSE;
-    ambience = mi_eval_color(&p->ambience);
-    ambient = mi_eval_color(&p->ambient);
-    result->r = ambience->r * ambient->r;
-    result->g = ambience->g * ambient->g;
-    result->b = ambience->b * ambient->b;
-    illuminate(result, state, mi_eval_color(&p->diffuse), mi_eval_color(&p->specular), *mi_eval_scalar(&p->exponent),
-               *mi_eval_integer(&p->mode), *mi_eval_integer(&p->n_lights),
-               mi_eval_tag(p->lights) + *mi_eval_integer(&p->i_lights));
+    illuminate(result, state, mi_eval_color(&p->ambience), mi_eval_color(&p->ambient), mi_eval_color(&p->diffuse),
+               mi_eval_color(&p->specular), *mi_eval_scalar(&p->exponent), *mi_eval_integer(&p->mode),
+               *mi_eval_integer(&p->n_lights), mi_eval_tag(p->lights) + *mi_eval_integer(&p->i_lights));
     return miTRUE;
 }

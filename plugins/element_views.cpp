@@ -205,29 +205,22 @@ void* ElementViews::access(db::Tag tag, int* sceneType) {
   return stored.bytes.data();
 }
 
-void* ElementViews::camera(db::Tag tag) {
+// The view of `tag`'s element, or of the item of the instance `tag` names, if it is of `type`.
+void* ElementViews::itemView(db::Tag tag, int type) {
   const db::StoredElement* se = db_.get(tag);
   if (se && se->element.kind == mi::ElementKind::Instance) {
     const db::StoredElement* item = db_.find(se->element.item);
     if (!item) return nullptr;
     tag = item->tag;
   }
-  int type = 0;
-  void* v = access(tag, &type);
-  return type == miSCENE_CAMERA ? v : nullptr;
+  int found = 0;
+  void* v = access(tag, &found);
+  return found == type ? v : nullptr;
 }
 
-void* ElementViews::light(db::Tag tag) {
-  const db::StoredElement* se = db_.get(tag);
-  if (se && se->element.kind == mi::ElementKind::Instance) {
-    const db::StoredElement* item = db_.find(se->element.item);
-    if (!item) return nullptr;
-    tag = item->tag;
-  }
-  int type = 0;
-  void* v = access(tag, &type);
-  return type == miSCENE_LIGHT ? v : nullptr;
-}
+void* ElementViews::camera(db::Tag tag) { return itemView(tag, miSCENE_CAMERA); }
+
+void* ElementViews::light(db::Tag tag) { return itemView(tag, miSCENE_LIGHT); }
 
 void* ElementViews::options(db::Tag tag) {
   int type = 0;

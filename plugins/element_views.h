@@ -24,6 +24,7 @@ class ElementViews {
   void* light(db::Tag lightInstanceOrLight);     // miLight*
 
  private:
+  void* itemView(db::Tag tag, int type);
   struct View {
     uint64_t version;
     std::vector<uint64_t> bytes;

@@ -6,13 +6,11 @@
 #include <cmath>
 #include <functional>
 
-#include <unistd.h>
-
 #include <cstdio>
 
-#include "render/image_writer.h"
 #include "render/renderer.h"
 #include "test_support.h"
+#include "texture_file.h"
 
 namespace sandray::test {
 namespace {
@@ -198,16 +196,18 @@ TEST(BaseShaders, TwosidedPicksBySide) {
               0, 0, 1, 1);
 }
 
+// A pane with `shader` 1 above a green floor.
+std::string pane(const std::string& shader) {
+  return "material \"floor\" \"mib_twosided\" (\"front\" 0 1 0 1, \"back\" 0 1 0 1) end material\n"
+         "material \"pane\" " + shader + " end material\n"
+         "instance \"f\" \"up\" material \"floor\" end instance\n"
+         "instance \"p\" \"up\" material \"pane\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 1 end instance\n"
+         "instgroup \"root\" \"cam_i\" \"f\" \"p\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n";
+}
+
 // A pane 1 above a green floor: transparency 0.25 lets a quarter of the floor through the red
 // input; opacity 0.25 keeps a quarter of the input.
 TEST(BaseShaders, TransparencyAndOpacityBlendWithWhatIsBehind) {
-  auto pane = [](const std::string& shader) {
-    return "material \"floor\" \"mib_twosided\" (\"front\" 0 1 0 1, \"back\" 0 1 0 1) end material\n"
-           "material \"pane\" " + shader + " end material\n"
-           "instance \"f\" \"up\" material \"floor\" end instance\n"
-           "instance \"p\" \"up\" material \"pane\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 1 end instance\n"
-           "instgroup \"root\" \"cam_i\" \"f\" \"p\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n";
-  };
   expectColor(renderDown(pane("\"mib_transparency\" (\"input\" 1 0 0 1, \"transp\" 0.25 0.25 0.25 0.25)")), 0.75f,
               0.25f, 0, 1);
   expectColor(renderDown(pane("\"mib_opacity\" (\"input\" 1 0 0 1, \"opacity\" 0.25 0.25 0.25 0.25)")), 0.25f, 0.75f,
@@ -229,13 +229,6 @@ TEST(BaseShaders, ReflectBlendsTheReflectionIn) {
 // Straight down through a pane a refracted ray goes on unbent whatever the index: half the
 // green floor under half the red input; mib_continue shows the floor as it is.
 TEST(BaseShaders, RefractAndContinueSeeWhatIsBehind) {
-  auto pane = [](const std::string& shader) {
-    return "material \"floor\" \"mib_twosided\" (\"front\" 0 1 0 1, \"back\" 0 1 0 1) end material\n"
-           "material \"pane\" " + shader + " end material\n"
-           "instance \"f\" \"up\" material \"floor\" end instance\n"
-           "instance \"p\" \"up\" material \"pane\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 1 end instance\n"
-           "instgroup \"root\" \"cam_i\" \"f\" \"p\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n";
-  };
   expectColor(renderDown(pane("\"mib_refract\" (\"input\" 1 0 0 1, \"refract\" 0.5 0.5 0.5 0.5, \"ior\" 1.33)")), 0.5f,
               0.5f, 0, 1);
   expectColor(renderDown(pane("\"mib_continue\" ()")), 0, 1, 0, 1);
@@ -332,15 +325,10 @@ TEST(BaseShaders, PolkadotsAndPolkaspheres) {
 // An image at texture space 0: the texels of a 2 x 2 image inside [0, 1), nothing outside;
 // mib_texture_lookup2 repeats it `factor` times.
 TEST(BaseShaders, TextureLookupsReadTheImageInsideTheUnitSquare) {
-  std::string file = "/tmp/sandray_base_texture_" + std::to_string(::getpid()) + ".exr";
-  render::ImageBuffer texels;
-  texels.width = texels.height = 2;
-  texels.pixels = {1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1, 1, 1, 1, 1};  // bottom row red green, top blue white
-  render::OutputSettings out;
-  out.dataType = "rgba_fp";
-  out.path = file;
+  const std::vector<float> texels = {1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1, 1, 1, 1, 1};  // bottom red green, top blue white
   std::string error;
-  ASSERT_TRUE(render::writeImage(texels, out, error)) << error;
+  const std::string file = writeTexture("base_texture", texels, error);
+  ASSERT_FALSE(file.empty()) << error;
   std::vector<float> im = renderDown("color texture \"t\" \"" + file + "\"\n"
                                      "shader \"coords\" \"mib_texture_vector\" (\"select\" 0)\n"
                                      "material \"m\" \"mib_texture_lookup\" (\"tex\" \"t\", \"coord\" = \"coords\") end material\n"
@@ -358,7 +346,7 @@ TEST(BaseShaders, TextureLookupsReadTheImageInsideTheUnitSquare) {
     float wu, wv;
     axis(u, u0, u1, wu);
     axis(v, v0, v1, wv);
-    auto texel = [&](int i, int j) { return texels.pixels[size_t(j * 2 + i) * 4 + k]; };
+    auto texel = [&](int i, int j) { return texels[size_t(j * 2 + i) * 4 + k]; };
     return (1 - wu) * (1 - wv) * texel(u0, v0) + wu * (1 - wv) * texel(u1, v0) + (1 - wu) * wv * texel(u0, v1) +
            wu * wv * texel(u1, v1);
   };

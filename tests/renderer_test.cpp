@@ -12,6 +12,7 @@
 #include "render/image_writer.h"
 #include "render/renderer.h"
 #include "test_support.h"
+#include "texture_file.h"
 
 namespace sandray::test {
 namespace {
@@ -887,15 +888,9 @@ TEST(Renderer, AreaLightPenumbraMatchesThePartOfTheLightInView) {
 // covers 16 x 16 tiles, so the filtered lookup is their average (0.5) where the unfiltered one
 // reads the single texel under the pixel centre (the coordinates put every centre on one).
 TEST(Renderer, FilteredTexturesAverageWhatAPixelCovers) {
-  std::string file = "/tmp/sandray_checker_" + std::to_string(::getpid()) + ".exr";
-  render::ImageBuffer texels;
-  texels.width = texels.height = 2;
-  texels.pixels = {1, 1, 1, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1, 1};
-  render::OutputSettings out;
-  out.dataType = "rgba_fp";
-  out.path = file;
   std::string error;
-  ASSERT_TRUE(render::writeImage(texels, out, error)) << error;
+  const std::string file = writeTexture("checker", {1, 1, 1, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1, 1}, error);
+  ASSERT_FALSE(file.empty()) << error;
   RenderSession session;
   session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
                    "options \"opt\" samples 0 0 end options\n"
@@ -924,16 +919,11 @@ TEST(Renderer, FilteredTexturesAverageWhatAPixelCovers) {
 // An image texture read through OpenImageIO: pixel centres of a 2x2 render fall on texel
 // centres of a 2x2 image, so bilinear lookups return the texels exactly.
 TEST(Renderer, ImageTexturesAreLookedUpAtTheTextureCoordinates) {
-  std::string file = "/tmp/sandray_texture_" + std::to_string(::getpid()) + ".exr";
-  render::ImageBuffer texels;
-  texels.width = texels.height = 2;
   // Raster order, row 0 at the bottom: red, green / blue, white.
-  texels.pixels = {1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1, 1, 1, 1, 1};
-  render::OutputSettings out;
-  out.dataType = "rgba_fp";
-  out.path = file;
+  std::vector<float> texels = {1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1, 1, 1, 1, 1};
   std::string error;
-  ASSERT_TRUE(render::writeImage(texels, out, error)) << error;
+  const std::string file = writeTexture("texture", texels, error);
+  ASSERT_FALSE(file.empty()) << error;
   RenderSession session;
   SceneRun& run = session.run;
   render::Renderer& renderer = session.renderer;
@@ -954,7 +944,7 @@ TEST(Renderer, ImageTexturesAreLookedUpAtTheTextureCoordinates) {
   const std::vector<float>& px = renderer.image().pixels;
   for (size_t i = 0; i < 16; ++i) {
     if (i % 4 != 3) {
-      EXPECT_NEAR(px[i], texels.pixels[i], 1e-6) << i;
+      EXPECT_NEAR(px[i], texels[i], 1e-6) << i;
     }
   }
   run.text("incremental instance \"q\" \"quad\" material \"bad\" end instance\nrender \"root\" \"cam_i\" \"opt\"\n",
@@ -965,8 +955,8 @@ TEST(Renderer, ImageTexturesAreLookedUpAtTheTextureCoordinates) {
   EXPECT_FLOAT_EQ(renderer.image().pixels[0], 1.0f);  // magenta
   EXPECT_FLOAT_EQ(renderer.image().pixels[1], 0.0f);
   // A new image in the same file is read again once the texture is touched.
-  for (size_t i = 0; i < 16; ++i) texels.pixels[i] = i % 4 == 3 ? 1.0f : 0.5f;
-  ASSERT_TRUE(render::writeImage(texels, out, error)) << error;
+  for (size_t i = 0; i < 16; ++i) texels[i] = i % 4 == 3 ? 1.0f : 0.5f;
+  ASSERT_EQ(writeTexture("texture", texels, error), file) << error;
   run.text("incremental instance \"q\" \"quad\" material \"m\" end instance\ntouch \"tex\"\n"
            "render \"root\" \"cam_i\" \"opt\"\n", "touched.mi");
   EXPECT_NEAR(renderer.image().pixels[0], 0.5f, 1e-6);
