@@ -22,11 +22,13 @@ static void blend(miColor* result, const miColor* traced, const miColor* weight,
 
 DLLEXPORT int mib_reflect_version(void) { return 2; }
 
+/* Weights are copied before a ray is cast: the ray's own shading may evaluate the same
+ * connected shaders again, into the same result buffers. */
 DLLEXPORT miBoolean mib_reflect(miColor* result, miState* state, struct mib_reflect_params* p) {
-    const miColor* weight = mi_eval_color(&p->reflect);
+    const miColor weight = *mi_eval_color(&p->reflect);
     miColor traced = {0, 0, 0, 0};
     miVector dir;
-    if (is_black(weight)) {
+    if (is_black(&weight)) {
         *result = *mi_eval_color(&p->input);
         return miTRUE;
     }
@@ -34,7 +36,7 @@ DLLEXPORT miBoolean mib_reflect(miColor* result, miState* state, struct mib_refl
     mi_reflection_dir(&dir, state);
     if (*mi_eval_boolean(&p->notrace) || !mi_trace_reflection(&traced, state, &dir))
         if (!mi_trace_environment(&traced, state, &dir)) traced.r = traced.g = traced.b = traced.a = 0;
-    blend(result, &traced, weight, mi_eval_color(&p->input));
+    blend(result, &traced, &weight, mi_eval_color(&p->input));
     return miTRUE;
 }
 
@@ -43,12 +45,12 @@ DLLEXPORT int mib_refract_version(void) { return 2; }
 /* `ior` is the ratio of the indices, entered over left (0 means 1: plain transparency); total
  * internal reflection reflects instead. */
 DLLEXPORT miBoolean mib_refract(miColor* result, miState* state, struct mib_refract_params* p) {
-    const miColor* weight = mi_eval_color(&p->refract);
+    const miColor weight = *mi_eval_color(&p->refract);
     miScalar ior = *mi_eval_scalar(&p->ior);
     miColor traced = {0, 0, 0, 0};
     miVector dir;
     miBoolean ok;
-    if (is_black(weight)) {
+    if (is_black(&weight)) {
         *result = *mi_eval_color(&p->input);
         return miTRUE;
     }
@@ -58,7 +60,7 @@ DLLEXPORT miBoolean mib_refract(miColor* result, miState* state, struct mib_refr
     else
         ok = mi_trace_reflection(&traced, state, &dir); /* dir holds the mirror direction */
     if (!ok && !mi_trace_environment(&traced, state, &dir)) traced.r = traced.g = traced.b = traced.a = 0;
-    blend(result, &traced, weight, mi_eval_color(&p->input));
+    blend(result, &traced, &weight, mi_eval_color(&p->input));
     return miTRUE;
 }
 
@@ -72,14 +74,14 @@ DLLEXPORT miBoolean mib_continue(miColor* result, miState* state, void* p) {
 DLLEXPORT int mib_transparency_version(void) { return 2; }
 
 DLLEXPORT miBoolean mib_transparency(miColor* result, miState* state, struct mib_transparency_params* p) {
-    const miColor* weight = mi_eval_color(&p->transp);
+    const miColor weight = *mi_eval_color(&p->transp);
     miColor traced = {0, 0, 0, 0};
-    if (is_black(weight)) {
+    if (is_black(&weight)) {
         *result = *mi_eval_color(&p->input);
         return miTRUE;
     }
     if (!mi_trace_transparent(&traced, state)) traced.r = traced.g = traced.b = traced.a = 0;
-    blend(result, &traced, weight, mi_eval_color(&p->input));
+    blend(result, &traced, &weight, mi_eval_color(&p->input));
     return miTRUE;
 }
 
@@ -87,8 +89,8 @@ DLLEXPORT int mib_opacity_version(void) { return 1; }
 
 /* The input where opaque, what is behind where not: an opacity of o lets 1 - o through. */
 DLLEXPORT miBoolean mib_opacity(miColor* result, miState* state, struct mib_opacity_params* p) {
-    const miColor* opacity = mi_eval_color(&p->opacity);
-    miColor through = {1 - opacity->r, 1 - opacity->g, 1 - opacity->b, 1 - opacity->a};
+    const miColor opacity = *mi_eval_color(&p->opacity);
+    miColor through = {1 - opacity.r, 1 - opacity.g, 1 - opacity.b, 1 - opacity.a};
     miColor traced = {0, 0, 0, 0};
     if (is_black(&through)) {
         *result = *mi_eval_color(&p->input);

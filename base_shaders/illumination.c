@@ -24,8 +24,12 @@ struct mib_illum_phong_params {
 /* Everything both share: ambience x ambient into result, diffuse (and, with a specular color,
  * the Phong highlight of `exponent`) from every light of the list. */
 static void illuminate(miColor* result, miState* state, const miColor* ambience, const miColor* ambient,
-                       const miColor* diffuse, const miColor* specular, miScalar exponent, miInteger mode,
+                       const miColor* diffuse_in, const miColor* specular_in, miScalar exponent, miInteger mode,
                        int n_lights, miTag* lights) {
+    /* Copied: light and shadow shaders may evaluate the same connected shaders again. */
+    const miColor diffuse_copy = *diffuse_in, specular_copy = specular_in ? *specular_in : diffuse_copy;
+    const miColor* diffuse = &diffuse_copy;
+    const miColor* specular = specular_in ? &specular_copy : 0;
     int n;
     result->r = ambience->r * ambient->r;
     result->g = ambience->g * ambient->g;

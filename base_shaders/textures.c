@@ -19,7 +19,8 @@ static miScalar fraction(miScalar v) { return v - (miScalar)floor(v); }
 
 DLLEXPORT int mib_texture_vector_version(void) { return 2; }
 
-/* select: >= 0 texture space, -1 point, -2 normal, -4 ray direction, -11 state->tex.
+/* The result is also left in state->tex, for texture shaders called after this one.
+ * select: >= 0 texture space, -1 point, -2 normal, -4 ray direction, -11 state->tex.
  * selspace: 0 internal (= world in sandray), 1 object, 2 world, 3 camera.
  * project: 0 none, 2 xy, 3 xz, 4 yz. What is not listed is not built yet and says so. */
 DLLEXPORT miBoolean mib_texture_vector(miVector* result, miState* state, struct mib_texture_vector_params* p) {
@@ -29,7 +30,7 @@ DLLEXPORT miBoolean mib_texture_vector(miVector* result, miState* state, struct 
     miVector v;
     if (vertex != 0) mi_warning("mib_texture_vector: vertex %d (a vertex's own value) is not built yet; interpolated instead", vertex);
     if (select >= 0) {
-        if (!state->tex_list) {
+        if (!state->tex_list || select >= 8) { /* sandray keeps 8 texture spaces per vertex */
             result->x = result->y = result->z = 0;
             return miFALSE;
         }

@@ -86,7 +86,7 @@ void fillOptions(const mi::Element& e, db::Tag tag, miOptions& o) {
   o.desaturate = letter(find(e, "desaturate"), 0) == 1 ? miTRUE : miFALSE;
   const mi::Statement* clip = find(e, "colorclip");
   char c = letter(clip, 'r');
-  o.colorclip = c == 'a' ? 1 : c == 'r' && clip && clip->args[0].text == "raw" ? 2 : 0;
+  o.colorclip = c == 'a' ? 1 : c == 'r' && clip && !clip->args.empty() && clip->args[0].text == "raw" ? 2 : 0;
   o.luminance_weight = miColor{0.299f, 0.587f, 0.114f, 0.0f};
   o.render_space = 'o';
   for (const char* s : {"camera space", "mixed space", "world space"})

@@ -72,6 +72,23 @@ TEST(ImageSampler, DepthIsTheNearestSampleOfThePixel) {
   for (int x = 0; x < kSize; ++x) ASSERT_FLOAT_EQ(depth[size_t(5) * kSize + x], 1 + x + 0.125f) << x;
 }
 
+// A filter narrower than the lattice spacing reads no neighbours, yet the pixels' own points
+// and the band edges must stay until they are used: a tall image crosses many bands.
+TEST(ImageSampler, NarrowFiltersOnTallImagesKeepTheRowsTheyNeed) {
+  FunctionSource source([](float x, float y) { return x + 100 * y; });
+  SamplingSettings s = settings(0, 1);
+  s.filter = PixelFilter::named("box", nullptr);
+  s.filter.width = s.filter.height = 0.4f;
+  const int width = 4, height = 300;
+  s.x1 = width;
+  s.y1 = height;
+  std::vector<float> pixels(size_t(width) * height * 4), depth(size_t(width) * height);
+  tbb::task_arena arena(2);
+  arena.execute([&] { sampleImage(s, source, pixels.data(), depth.data(), width, nullptr); });
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) ASSERT_FLOAT_EQ(depth[size_t(y) * width + x], 1 + x + 0.25f) << x << "," << y;
+}
+
 TEST(ImageSampler, OneSamplePerPixelAtTheCentre) {
   FunctionSource source([](float x, float y) { return x * 100 + y; });
   std::vector<float> im = render(settings(0, 0), source);

@@ -811,14 +811,16 @@ double polygonIrradiance(const std::vector<std::array<double, 3>>& corners, doub
 
 // A 2x2 rectangle area light of radiance 1, 2 above a Lambert plane (diffuse 1), `extra` in
 // the scene, rendered 8x8 over [-2, 2]^2.
-std::vector<float> renderUnderAreaLight(const std::string& extra, const std::string& members, uint64_t* lightSamples) {
+std::vector<float> renderUnderAreaLight(const std::string& extra, const std::string& members, uint64_t* lightSamples,
+                                        int samplesPerSide = 32) {
   RenderSession session;
   session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
                    "options \"opt\" samples 0 0 end options\n"
                    "camera \"cam\" focal infinity aperture 4 aspect 1 resolution 8 8 end camera\n"
                    "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -10 1 end instance\n"
                    "light \"area\" \"t_area_light\" (\"radiance\" 1 1 1, \"normal\" 0 0 -1, \"area\" 4, \"shadow\" on)\n"
-                   "  origin 0 0 0 rectangle 2 0 0 0 2 0 32 32 end light\n"
+                   "  origin 0 0 0 rectangle 2 0 0 0 2 0 " + std::to_string(samplesPerSide) + " " +
+                   std::to_string(samplesPerSide) + " end light\n"
                    "instance \"l_i\" \"area\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -2 1 end instance\n"
                    "material \"m\" \"t_lambert\" (\"diffuse\" 1 1 1, \"lights\" [\"l_i\"]) end material\n"
                    "object \"plane\" group -4 -4 0 4 -4 0 4 4 0 -4 4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
@@ -863,6 +865,58 @@ TEST(Renderer, ALightShaderReturningTwoTakesNoMoreSamples) {
   EXPECT_EQ(session.renderer.statistics().lightSamples, 64u);
   const float* centre = &session.renderer.image().pixels[(size_t(4) * 8 + 4) * 4];  // (0.25, 0.25, 0)
   EXPECT_NEAR(centre[0], 0.5 * 2 / std::sqrt(0.125 + 4), 1e-3);
+}
+
+// The area light's error against the closed form shrinks at least like 1 / sqrt(samples): the
+// samples are stratified and jittered, so it shrinks faster, but never slower. The half-plane
+// blocker gives the integrand an edge, where jittered strata converge slowest.
+TEST(Renderer, AreaLightErrorShrinksWithTheSampleCount) {
+  auto rmse = [](int side) {
+    std::vector<float> im = renderUnderAreaLight(
+        "object \"half\" group -9 -9 0 0 -9 0 0 9 0 -9 9 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+        "instance \"blocker\" \"half\" face back transform 1 0 0 0 0 1 0 0 0 0 1 0 0.13 0 -1 1 end instance\n",
+        "\"blocker\"", nullptr, side);
+    double sum = 0;
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 8; ++x) {
+        double px = (x + 0.5 - 4) * 0.5, py = (y + 0.5 - 4) * 0.5;
+        // The blocker's edge is at x = -0.13, halfway up: it hides the light left of -0.26 - px.
+        double left = std::max(-1.0, -0.26 - px);
+        double expected = left >= 1 ? 0 : polygonIrradiance({{left, -1, 2}, {1, -1, 2}, {1, 1, 2}, {left, 1, 2}}, px, py);
+        double e = im[(size_t(y) * 8 + x) * 4] - expected;
+        sum += e * e;
+      }
+    return std::sqrt(sum / 64);
+  };
+  const double coarse = rmse(4), fine = rmse(16);  // 16 and 256 samples
+  EXPECT_GT(coarse, 0.0);
+  EXPECT_LT(fine, coarse / 4);  // 1 / sqrt(16 times the samples) = a quarter of the error
+}
+
+// Transparency rays count against the refraction depth: through three transparent panes to
+// the floor takes three, which depth 2 does not allow and depth 3 does.
+TEST(Renderer, TransparencyRaysSpendTheRefractionDepth) {
+  auto render = [](int depth) {
+    RenderSession session;
+    std::string d = std::to_string(depth);
+    session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                     "options \"opt\" samples 0 0 trace depth " + d + " " + d + " " + d + " end options\n"
+                     "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 4 4 end camera\n"
+                     "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -10 1 end instance\n"
+                     "material \"floor\" \"t_const\" (\"value\" 1 1 1 1) end material\n"
+                     "material \"clear\" \"t_continue\" (\"transparent\" on) end material\n"
+                     "object \"q\" group -9 -9 0 9 -9 0 9 9 0 -9 9 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                     "instance \"f\" \"q\" material \"floor\" end instance\n"
+                     "instance \"p1\" \"q\" material \"clear\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 1 end instance\n"
+                     "instance \"p2\" \"q\" material \"clear\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -2 1 end instance\n"
+                     "instance \"p3\" \"q\" material \"clear\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -3 1 end instance\n"
+                     "instgroup \"root\" \"cam_i\" \"f\" \"p1\" \"p2\" \"p3\" end instgroup\n"
+                     "render \"root\" \"cam_i\" \"opt\"\n");
+    EXPECT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+    return session.renderer.image().pixels[(2 * 4 + 2) * 4 + 3];
+  };
+  EXPECT_FLOAT_EQ(render(2), 0.0f);
+  EXPECT_FLOAT_EQ(render(3), 1.0f);
 }
 
 // A penumbra in closed form: a blocker over x < 0 halfway up hides, from (px, py, 0), the

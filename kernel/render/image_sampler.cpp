@@ -100,7 +100,8 @@ class AdaptiveSampler {
         if (progress) progress->advance();
       });
       nextPixelRow = readyRows;
-      if (nextPixelRow < pixelRows) lattice_.dropBelow(std::max(0, nextPixelRow * side_ + firstTapY_));
+      // Keep what the next pixel rows read, and the band's lower edge, which the next band shares.
+      if (nextPixelRow < pixelRows) lattice_.dropBelow(std::min(firstRowFor(nextPixelRow), cy1 * cell_));
     }
     return samples_;
   }
@@ -114,9 +115,11 @@ class AdaptiveSampler {
     weights.clear();
     for (int k = first; k <= last; ++k) weights.push_back(settings_.filter.weight1d((k + 0.5f) * spacing_ - 0.5f, support));
   }
+  // The lattice rows a pixel row reads: its filter's reach and (for the depth) its own points.
   int lastRowFor(int pixelRow) const {
-    return std::min(pixelRow * side_ + firstTapY_ + int(tapsY_.size()) - 1, windowY_ - 1);
+    return std::min(std::max(pixelRow * side_ + firstTapY_ + int(tapsY_.size()), (pixelRow + 1) * side_) - 1, windowY_ - 1);
   }
+  int firstRowFor(int pixelRow) const { return std::max(0, pixelRow * side_ + std::min(firstTapY_, 0)); }
 
   // Traces the points of `batch` (`pairs` lattice i j pairs) not traced yet, together.
   void trace(const int* batch, size_t pairs, uint64_t& taken) {

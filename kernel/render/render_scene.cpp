@@ -54,10 +54,16 @@ size_t RenderScene::triangles() const {
 
 namespace {
 
-// What an object's mesh needs at most: vertices and triangles, from the parsed arrays.
+// What an object's mesh needs at most: vertices and triangles, from the parsed arrays, and
+// the bytes of every per-vertex and per-triangle array it may have.
 struct MeshSize {
   size_t vertices = 0, triangles = 0;
-  size_t bytes() const { return (vertices + 1) * 16 + vertices * 24 + triangles * 16 + 4096; }
+  size_t spaces = 0, derivs = 0;
+  bool bumps = false, labels = false;
+  size_t bytes() const {
+    size_t perVertex = 16 + 12 + 12 * spaces + (bumps ? 24 * spaces : 0) + 12 * derivs;
+    return (vertices + 1) * perVertex + triangles * (16 + (labels ? 4 : 0)) + 4096;
+  }
 };
 
 // Where a trilist vertex keeps what it has: float offsets after the position.
@@ -111,11 +117,20 @@ MeshSize meshSize(const mi::Element& object) {
     size_t polygons = 0;
     for (const mi::PolygonRun& run : g.polygonRuns) polygons += run.count;
     m.triangles += g.indices.size() + 2 * g.holes.size() - std::min(g.indices.size(), 2 * polygons);
+    for (const mi::VertexRun& run : g.vertexRuns) {
+      m.spaces = std::max(m.spaces, run.layout.textures.size());
+      m.derivs = std::max<size_t>(m.derivs, run.layout.derivs);
+      for (uint8_t t : run.layout.textures) m.bumps = m.bumps || t == 3;
+    }
   }
   for (const mi::TriangleList& t : object.geometry->trilists) {
     m.vertices += t.vertexCount;
     m.triangles += t.triangleCount;
+    m.spaces = std::max(m.spaces, trilistLayout(t).textures.size());
+    m.derivs = std::max<size_t>(m.derivs, trilistLayout(t).derivCount);
+    m.labels = m.labels || !t.labels.empty();
   }
+  m.spaces = std::min<size_t>(m.spaces, kMaxTextureSpaces);
   return m;
 }
 
@@ -297,8 +312,11 @@ void RenderScene::releaseMesh(db::Tag object) {
   arena_->release(mesh->positions);
   arena_->release(mesh->normals);
   arena_->release(mesh->uvs);
+  arena_->release(mesh->bumps);
+  arena_->release(mesh->derivs);
   arena_->release(mesh->indices);
   arena_->release(mesh->materials);
+  arena_->release(mesh->labels);
   arena_->destroy(mesh);
   meshes_.erase(slot);
 }
@@ -365,7 +383,7 @@ bool RenderScene::reserveArena(const db::Database& db, const std::vector<db::Tag
 }
 
 const SceneLight* RenderScene::light(db::Tag instance) const {
-  for (const SceneLight& l : tables_->lights)
+  for (const SceneLight& l : lights())
     if (l.instance == instance) return &l;
   return nullptr;
 }

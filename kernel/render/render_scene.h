@@ -93,13 +93,15 @@ class RenderScene {
   bool compile(const db::Database& db, const db::StoredElement& root);
 
   RTCScene top() const { return top_; }
-  const ArenaArray<SceneInstance>& instances() const { return tables_->instances; }
+  // Empty until a compile succeeded (and after one that failed half way).
+  const ArenaArray<SceneInstance>& instances() const { return tables().instances; }
   const SceneLight* light(db::Tag instance) const;
-  const ArenaArray<SceneLight>& lights() const { return tables_->lights; }
+  const ArenaArray<SceneLight>& lights() const { return tables().lights; }
   const SceneArena& arena() const { return *arena_; }
   // The light instances of the scene, in the order they were met.
   const std::vector<unsigned>& lightInstances() const { return lightInstances_; }
-  // The light instances an instance's `light` list lets through; null without a list.
+  // The light instances an instance's `light` list lets through; null without a list. An
+  // instance reached through group instances with different lists gets the first one met.
   const std::vector<unsigned>* instanceLights(db::Tag instance) const;
   size_t meshesBuilt() const { return meshesBuilt_; }  // during the last compile
   double bvhSeconds() const { return bvhSeconds_; }    // of the last compile, building BVHs
@@ -123,6 +125,10 @@ class RenderScene {
   void addLight(const db::StoredElement& instance, const db::StoredElement& light, const Matrix4& worldToLocal);
   bool buildMesh(const db::Database& db, const mi::Element& object, Mesh& mesh);
   bool publishTables(const std::vector<SceneInstance>& instances, const std::vector<SceneLight>& lights);
+  const SceneTables& tables() const {
+    static const SceneTables none;
+    return tables_ ? *tables_ : none;
+  }
 
   Messages& messages_;
   plugins::ElementViews& views_;

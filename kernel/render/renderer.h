@@ -104,17 +104,17 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   // The sample's colour into rgba if it is finite; false (counted) if not.
   static bool finiteSample(const miColor& color, float rgba[4]);
   void batchDone() override;  // adds this thread's ray counts to the statistics
-  // Traces a ray and shades what it hits (or the environment). `parent` is the state of
-  // the shader that spawned it (null for eye rays).
   // Where a traced ray comes from: the state that spawned it (null for eye rays), its type,
-  // its raster position and the volume it travels through (a volume tag, or 0).
+  // its raster position, the volume it travels through (a volume tag, or 0) and the
+  // reflection and refraction levels its hit will have.
   struct RaySource {
     miState* parent = nullptr;
     int kind = miRAY_EYE;
     float rasterX = 0, rasterY = 0;
     miTag volume = 0;
+    int reflectionLevel = 0, refractionLevel = 0;
   };
-  RaySource eyeRay(float x, float y) const { return RaySource{nullptr, miRAY_EYE, x, y, cameraVolume_}; }
+  RaySource eyeRay(float x, float y) const { return RaySource{nullptr, miRAY_EYE, x, y, cameraVolume_, 0, 0}; }
   bool trace(const Ray& ray, const RaySource& from, miColor* result);
   // Shades what `rh` (intersected along `ray`) hit, after face culling, or the environment;
   // then the volume the ray came through.

@@ -70,6 +70,7 @@ bool Renderer::sampleLight(void* resultOut, void* directionOut, float* dotNl, vo
   auto* surface = static_cast<miState*>(stateIn);
   const SceneLight* light = scene_ ? scene_->light(lightInstance) : nullptr;
   if (!light || !db_) return false;
+  if (*samples == 0) tFinishedLoop = nullptr;  // a new loop
   if (*samples >= light->samples() || tFinishedLoop == samples) {  // point, spot and directional lights have one sample
     tFinishedLoop = nullptr;
     return false;

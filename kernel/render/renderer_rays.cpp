@@ -108,8 +108,8 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
   state.parent = parent;
   if (parent) {
     parent->child = &state;
-    state.reflection_level = parent->reflection_level + (kind == miRAY_REFLECT ? 1 : 0);
-    state.refraction_level = parent->refraction_level + (kind == miRAY_REFRACT ? 1 : 0);
+    state.reflection_level = from.reflectionLevel;
+    state.refraction_level = from.refractionLevel;
     state.ior_in = parent->ior;
   }
   state.dist = rh.ray.tfar;
@@ -132,6 +132,7 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
   // Per-vertex data, interpolated: every texture space with its bump basis, the surface
   // derivatives (object-space vectors carried to world space like the normal).
   miVector spaces[kMaxTextureSpaces], bumpU[kMaxTextureSpaces], bumpV[kMaxTextureSpaces], derivs[5];
+  for (size_t k = mesh.textureSpaces; k < size_t(kMaxTextureSpaces); ++k) spaces[k] = bumpU[k] = bumpV[k] = miVector{0, 0, 0};
   auto interpolate = [&](const ArenaArray<float>& data, size_t stride, size_t at) {
     const float *a0 = &data[i0 * stride + at], *a1 = &data[i1 * stride + at], *a2 = &data[i2 * stride + at];
     return Vec3{w * a0[0] + u * a1[0] + v * a2[0], w * a0[1] + u * a1[1] + v * a2[1], w * a0[2] + u * a1[2] + v * a2[2]};
@@ -292,8 +293,10 @@ bool Renderer::traceSecondary(void* resultOut, void* stateIn, int kind, const fl
   ray.direction = dir;
   ray.tnear = 0;
   ray.tfar = 1e30f;
-  // A continued ray keeps the type of the ray it continues.
+  // A continued ray keeps the type and the levels of the ray it continues.
   from.kind = continues ? state->type : kind;
+  from.reflectionLevel = continues ? state->reflection_level : reflections;
+  from.refractionLevel = continues ? state->refraction_level : refractions;
   return trace(ray, from, result);
 }
 
@@ -310,6 +313,8 @@ bool Renderer::traceEye(void* resultOut, void* stateIn, const float* origin, con
   from.rasterX = state->raster_x;
   from.rasterY = state->raster_y;
   from.volume = cameraVolume_;
+  from.reflectionLevel = state->reflection_level;
+  from.refractionLevel = state->refraction_level;
   return trace(ray, from, static_cast<miColor*>(resultOut));
 }
 
