@@ -1,11 +1,20 @@
 /* Texture space and image lookups: mib_texture_vector (which vector a texture starts from,
- * in which space, projected how), mib_texture_lookup (an image at a coordinate, nothing
+ * in which space, projected how), mib_texture_remap (repeated, mirrored, wrapped, cropped),
+ * mib_texture_lookup (an image at a coordinate, nothing
  * outside [0, 1)), mib_texture_lookup2 (an image at texture space 0 repeated `factor` times),
  * and the procedural mib_texture_checkerboard, mib_texture_polkadot, mib_texture_polkasphere. */
 #include <math.h>
 #include <shader.h>
 
 struct mib_texture_vector_params { miInteger select, selspace, vertex, project; };
+struct mib_texture_remap_params {
+    miVector input;
+    miMatrix transform;
+    miVector repeat;
+    miBoolean alt_x, alt_y, alt_z;
+    miBoolean torus_x, torus_y, torus_z;
+    miVector min, max, offset;
+};
 struct mib_texture_lookup_params { miTag tex; miVector coord; };
 struct mib_texture_lookup2_params { miTag tex; miScalar factor; };
 struct mib_texture_checkerboard_params {
@@ -77,6 +86,40 @@ DLLEXPORT miBoolean mib_texture_vector(miVector* result, miState* state, struct 
             break;
     }
     state->tex = *result;
+    return miTRUE;
+}
+
+/* One component of mib_texture_remap: repeated (inside [0, 1) only; 0 counts as 1), every
+ * other copy mirrored with `alternate`, wrapped into [0, 1) with `torus`, then the unit
+ * interval mapped onto [lo, hi) when that range is not empty. */
+static miScalar remap(miScalar v, miScalar repeat, miBoolean alternate, miBoolean torus, miScalar lo, miScalar hi) {
+    if (repeat != 0 && v >= 0 && v < 1) {
+        miScalar scaled = v * repeat, copy = (miScalar)floor(scaled);
+        v = scaled - copy;
+        if (alternate && ((long)copy & 1)) v = 1 - v;
+    }
+    if (torus) v = fraction(v);
+    if (hi > lo) v = lo + v * (hi - lo);
+    return v;
+}
+
+DLLEXPORT int mib_texture_remap_version(void) { return 1; }
+
+/* transform (skipped when its [3][3] is 0), then repeat, alternate, torus, the min..max crop,
+ * and last the offset. */
+DLLEXPORT miBoolean mib_texture_remap(miVector* result, miState* state, struct mib_texture_remap_params* p) {
+    miVector v = *mi_eval_vector(&p->input);
+    const miScalar* t = mi_eval_transform(p->transform);
+    const miVector *repeat = mi_eval_vector(&p->repeat), *lo = mi_eval_vector(&p->min), *hi = mi_eval_vector(&p->max);
+    const miVector* offset = mi_eval_vector(&p->offset);
+    if (t[15] != 0) {
+        miVector moved;
+        mi_point_transform(&moved, &v, t);
+        v = moved;
+    }
+    result->x = remap(v.x, repeat->x, *mi_eval_boolean(&p->alt_x), *mi_eval_boolean(&p->torus_x), lo->x, hi->x) + offset->x;
+    result->y = remap(v.y, repeat->y, *mi_eval_boolean(&p->alt_y), *mi_eval_boolean(&p->torus_y), lo->y, hi->y) + offset->y;
+    result->z = remap(v.z, repeat->z, *mi_eval_boolean(&p->alt_z), *mi_eval_boolean(&p->torus_z), lo->z, hi->z) + offset->z;
     return miTRUE;
 }
 

@@ -303,6 +303,33 @@ TEST(BaseShaders, TextureVectorPicksTheSpace) {
   EXPECT_FLOAT_EQ(at(render(1), 4, 4)[0], 1.0f);  // object x 0.75: above
 }
 
+// mib_texture_remap into the checkerboard: repeat 2 with alternate in x, torus in y, as the
+// manual describes it (repeat only inside [0, 1), every other copy mirrored; torus wraps).
+TEST(BaseShaders, TextureRemapRepeatsMirrorsAndWraps) {
+  std::vector<float> im = renderDown("shader \"coords\" \"mib_texture_vector\" (\"select\" 0)\n"
+                                     "shader \"remapped\" \"mib_texture_remap\" (\"input\" = \"coords\", \"repeat\" 2 2 0, "
+                                     "\"alt_x\" on, \"torus_y\" on)\n"
+                                     "material \"m\" \"mib_texture_checkerboard\" (\"coord\" = \"remapped\", \"xsize\" 0.3, "
+                                     "\"ysize\" 0.3, \"zsize\" 0.5, \"color000\" 0 0 0 1, \"color010\" 0 1 0 1, "
+                                     "\"color100\" 1 0 0 1, \"color110\" 1 1 0 1) end material\n"
+                                     "instance \"i\" \"uv\" material \"m\" end instance\n"
+                                     "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n");
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      double u = (x + 0.5) / 4 - 0.5, v = (y + 0.5) / 4 - 0.5;
+      if (u >= 0 && u < 1) {
+        double copy = std::floor(2 * u);
+        u = 2 * u - copy;
+        if (int(copy) % 2 == 1) u = 1 - u;
+      }
+      if (v >= 0 && v < 1) v = 2 * v - std::floor(2 * v);
+      v -= std::floor(v);                      // torus
+      double checkerU = u - std::floor(u);     // the checkerboard's own repetition
+      EXPECT_FLOAT_EQ(at(im, x, y)[0], checkerU >= 0.3 ? 1.0f : 0.0f) << x << "," << y;
+      EXPECT_FLOAT_EQ(at(im, x, y)[1], v >= 0.3 ? 1.0f : 0.0f) << x << "," << y;
+    }
+}
+
 TEST(BaseShaders, PolkadotsAndPolkaspheres) {
   for (const char* shader : {"mib_texture_polkadot", "mib_texture_polkasphere"}) {
     std::vector<float> im = renderDown("shader \"coords\" \"mib_texture_vector\" (\"select\" 0)\n"
@@ -389,7 +416,7 @@ TEST(BaseShaders, BaseMiAndTheLibraryAgree) {
     EXPECT_TRUE(run.session->shaders().bind({ref}, bound)) << name;
   }
   EXPECT_TRUE(run.errors().empty()) << run.errors().front();
-  EXPECT_GE(declared, 21u);
+  EXPECT_GE(declared, 22u);
 }
 
 }  // namespace
