@@ -83,3 +83,5 @@ add_test(NAME sdk_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk_package_test.s
 set_tests_properties(sdk_package PROPERTIES TIMEOUT 300)
 add_test(NAME shader_api_exports COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.sh $<TARGET_FILE:sandray>)
 add_test(NAME sandray_shade COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shade_test.sh $<TARGET_FILE:sandray-shade> $<TARGET_FILE_DIR:test_shaders>)
+add_test(NAME base_shaders_on_the_grid COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/base_shade_test.sh $<TARGET_FILE:sandray-shade>
+         $<TARGET_FILE_DIR:base> ${CMAKE_SOURCE_DIR}/base_shaders)
