@@ -39,10 +39,11 @@ DLLEXPORT miBoolean mib_texture_vector(miVector* result, miState* state, struct 
     miVector v;
     if (vertex != 0) mi_warning("mib_texture_vector: vertex %d (a vertex's own value) is not built yet; interpolated instead", vertex);
     if (select >= 0) {
-        if (!state->tex_list || select >= 8) { /* sandray keeps 8 texture spaces per vertex */
-            result->x = result->y = result->z = 0;
-            return miFALSE;
-        }
+        /* A space the hit does not have falls back to the point, as the manual says. */
+        int spaces = 0;
+        if (!state->tex_list || (mi_query(miQ_NUM_TEXTURES, state, miNULLTAG, &spaces) && select >= spaces)) select = -1;
+    }
+    if (select >= 0) {
         v = state->tex_list[select];
     } else if (select == -1) {
         v = state->point;

@@ -37,6 +37,8 @@ class RenderServices {
   // mi_tri_vectors: the three vertices' vectors of the triangle `state` hit, in object space;
   // `which` 'p' (points), 'n' (normals), 't' (texture space `space`); false when absent.
   virtual bool triangleVectors(const void* state, int which, int space, const float* vertices[3]) = 0;
+  // miQ_NUM_TEXTURES / miQ_NUM_BUMPS: the texture spaces and bump bases of the hit's vertices.
+  virtual bool textureSpaces(const void* state, int* spaces, int* bumps) = 0;
   // The light instances of the render, in scene order (mi_global_lights_info).
   virtual const std::vector<unsigned>& globalLights() = 0;
   // The light instances that illuminate `instance` by its (or an enclosing group

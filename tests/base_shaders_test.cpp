@@ -291,16 +291,18 @@ TEST(BaseShaders, CheckerboardOfTextureSpaceZero) {
 // The point in world or object space, projected to xy: the instance shifts object space by
 // 0.25 in x, which moves pixel centres (at k + 0.5) across the checker's 0.6 boundary.
 TEST(BaseShaders, TextureVectorPicksTheSpace) {
-  auto render = [](int space) {
-    return renderDown("shader \"coords\" \"mib_texture_vector\" (\"select\" -1, \"selspace\" " + std::to_string(space) +
-                      ", \"project\" 2)\n"
+  auto render = [](int space, int select = -1, const char* object = "up") {
+    return renderDown("shader \"coords\" \"mib_texture_vector\" (\"select\" " + std::to_string(select) +
+                      ", \"selspace\" " + std::to_string(space) + ", \"project\" 2)\n"
                       "material \"m\" \"mib_texture_checkerboard\" (\"coord\" = \"coords\", \"xsize\" 0.6, \"ysize\" 0.6, "
                       "\"zsize\" 0.6, \"color000\" 0 0 0 1, \"color100\" 1 0 0 1) end material\n"
-                      "instance \"i\" \"up\" material \"m\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0.25 0 0 1 end instance\n"
+                      "instance \"i\" \"" + std::string(object) + "\" material \"m\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0.25 0 0 1 end instance\n"
                       "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n");
   };
   EXPECT_FLOAT_EQ(at(render(2), 4, 4)[0], 0.0f);  // world x 0.5: below 0.6
   EXPECT_FLOAT_EQ(at(render(1), 4, 4)[0], 1.0f);  // object x 0.75: above
+  // A texture space the hit does not have (the uv object has one) falls back to the point.
+  EXPECT_FLOAT_EQ(at(render(1, 5, "uv"), 4, 4)[0], 1.0f);
 }
 
 // mib_texture_remap into the checkerboard: repeat 2 with alternate in x, torus in y, as the

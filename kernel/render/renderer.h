@@ -93,6 +93,7 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   bool traceEye(void* result, void* state, const float* origin, const float* direction) override;
   bool traceProbe(void* state, const float* direction, const float* origin) override;
   bool triangleVectors(const void* state, int which, int space, const float* vertices[3]) override;
+  bool textureSpaces(const void* state, int* spaces, int* bumps) override;
   const std::vector<unsigned>& globalLights() override;
   const std::vector<unsigned>* instanceLights(unsigned instance) override;
   void* lightParameters(unsigned lightOrInstance) override;

@@ -256,6 +256,15 @@ bool Renderer::triangleVectors(const void* stateIn, int which, int space, const 
   return true;
 }
 
+bool Renderer::textureSpaces(const void* stateIn, int* spaces, int* bumps) {
+  const auto* state = static_cast<const miState*>(stateIn);
+  const auto* hit = state ? reinterpret_cast<const HitTriangle*>(state->pri) : nullptr;
+  if (!hit || !hit->mesh) return false;
+  *spaces = static_cast<int>(hit->mesh->textureSpaces);
+  *bumps = hit->mesh->bumps.empty() ? 0 : *spaces;
+  return true;
+}
+
 bool Renderer::traceSecondary(void* resultOut, void* stateIn, int kind, const float* direction) {
   auto* result = static_cast<miColor*>(resultOut);
   auto* state = static_cast<miState*>(stateIn);

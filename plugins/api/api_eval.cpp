@@ -137,6 +137,15 @@ miBoolean mi_query(miQ_type q, miState* state, miUint tag, void* result, ...) {
       *static_cast<miTag*>(result) = named && named->element.kind == sandray::mi::ElementKind::Shader ? named->tag : miNULLTAG;
       return miTRUE;
     }
+    case miQ_NUM_TEXTURES:
+    case miQ_NUM_BUMPS: {
+      // The hit's texture spaces (and bump bases); unknown outside a render or without a hit.
+      sandray::plugins::RenderServices* services = host ? host->renderServices() : nullptr;
+      int spaces = 0, bumps = 0;
+      if (!services || !services->textureSpaces(state, &spaces, &bumps)) return miFALSE;
+      *static_cast<int*>(result) = q == miQ_NUM_TEXTURES ? spaces : bumps;
+      return miTRUE;
+    }
     case miQ_NUM_GLOBAL_LIGHTS:
       *static_cast<int*>(result) = mi_global_lights_info(nullptr);  // 0 outside a render
       return miTRUE;
