@@ -912,4 +912,46 @@ TEST(ApiMath, GlossyTransmissionSpreadsAroundTheRefraction) {
   EXPECT_GT(t.z, 0.0f);
 }
 
+// mi_sample: n points then miFALSE, each in [0, 1); each dimension uniform; a 2D loop of 256
+// points puts 16 in every cell of a 4 x 4 grid, give or take a few (low discrepancy; random
+// points would stray by about 4); the same state gives the same points, another pixel others.
+TEST(ApiMath, SamplesAreLowDiscrepancyPointsKeyedToThePixel) {
+  miState state;
+  std::memset(&state, 0, sizeof state);
+  state.raster_x = 12.5f;
+  state.raster_y = 7.25f;
+  const miUint n = 256;
+  double s[2];
+  int instance = 0, count = 0, cells[16] = {};
+  std::vector<double> first;
+  while (mi_sample(s, &instance, &state, 2, &n)) {
+    ASSERT_GE(s[0], 0.0);
+    ASSERT_LT(s[0], 1.0);
+    ASSERT_GE(s[1], 0.0);
+    ASSERT_LT(s[1], 1.0);
+    ++cells[int(s[0] * 4) + 4 * int(s[1] * 4)];
+    first.push_back(s[0]);
+    ++count;
+  }
+  EXPECT_EQ(count, 256);
+  EXPECT_EQ(instance, 256);
+  for (int c : cells) {
+    EXPECT_GE(c, 13);
+    EXPECT_LE(c, 19);
+  }
+  double mean = 0;
+  for (double v : first) mean += v / first.size();
+  EXPECT_NEAR(mean, 0.5, 0.01);
+  instance = 0;
+  ASSERT_TRUE(mi_sample(s, &instance, &state, 2, &n));
+  EXPECT_EQ(s[0], first[0]);  // the same state, the same points
+  state.raster_x = 13.5f;
+  instance = 0;
+  ASSERT_TRUE(mi_sample(s, &instance, &state, 2, &n));
+  EXPECT_NE(s[0], first[0]);  // another pixel, another rotation
+  instance = 5;
+  EXPECT_TRUE(mi_sample(s, &instance, &state, 1, nullptr));  // without n the sequence does not end
+  EXPECT_EQ(instance, 6);
+}
+
 }  // namespace

@@ -25,11 +25,6 @@ miBoolean mi_raster_unit(miState *state, miVector *x, miVector *y) {
   return miFALSE;
 }
 
-miBoolean mi_sample(double *sample, int *instance, miState *state, const miUshort dimension, const miUint *n) {
-  unavailable("mi_sample", kRenderer);
-  return miFALSE;
-}
-
 void* mi_db_create(miTag *tag, int type, int size) {
   unavailable("mi_db_create", kRenderer);
   return nullptr;
