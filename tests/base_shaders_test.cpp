@@ -254,6 +254,24 @@ TEST(BaseShaders, VolumeFogsByDistance) {
   EXPECT_NEAR(at(lit, 4, 4)[0], expected, 1e-5);
 }
 
+// Ambient occlusion beside an endless wall: whatever the distance, the wall hides exactly
+// the half of any mirror-symmetric set of directions that leans towards it (0.5 in the
+// limit; 256 low-discrepancy samples get within 0.03). Out of reach (max_distance below the
+// distance to the wall) nothing is hidden.
+TEST(BaseShaders, AmbientOcclusionBesideAWall) {
+  auto render = [](const std::string& reach) {
+    return renderDown("object \"wall\" group 0 -100 0 0 100 0 0 100 100 0 -100 100 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                      "material \"m\" \"mib_amb_occlusion\" (\"samples\" 256, \"spread\" 1, \"max_distance\" " + reach + ") end material\n"
+                      "instance \"f\" \"up\" material \"m\" end instance\n"
+                      "instance \"w\" \"wall\" end instance\n"
+                      "instgroup \"root\" \"cam_i\" \"f\" \"w\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n");
+  };
+  std::vector<float> near = render("0");
+  for (int x : {0, 2, 5, 7}) EXPECT_NEAR(at(near, x, 4)[0], 0.5f, 0.03f) << x;
+  std::vector<float> limited = render("0.2");
+  for (int x : {0, 2, 5, 7}) EXPECT_FLOAT_EQ(at(limited, x, 4)[0], 1.0f) << x;
+}
+
 TEST(BaseShaders, ColorConversionsSpreadOneNumber) {
   auto convert = [](const std::string& shader) {
     return renderDown("material \"m\" \"" + shader + "\" (\"input\" 1 0.5 0.25 0.5, \"factor\" 2) end material\n"
@@ -418,7 +436,7 @@ TEST(BaseShaders, BaseMiAndTheLibraryAgree) {
     EXPECT_TRUE(run.session->shaders().bind({ref}, bound)) << name;
   }
   EXPECT_TRUE(run.errors().empty()) << run.errors().front();
-  EXPECT_GE(declared, 22u);
+  EXPECT_GE(declared, 23u);
 }
 
 }  // namespace

@@ -1,0 +1,68 @@
+/* mib_amb_occlusion: how much of the sky a point sees. `samples` directions around the
+ * normal (or the mirror direction with `reflective`), cosine-weighted and narrowed by
+ * `spread` (1: the hemisphere), are probed up to `max_distance` (0: any distance); the
+ * result blends `dark` (all blocked) to `bright` (all open). The other output modes, the
+ * distance falloff and the label filters are not built yet and say so. */
+#include <math.h>
+#include <shader.h>
+
+struct mib_amb_occlusion_params {
+    miInteger samples;
+    miColor bright, dark;
+    miScalar spread, max_distance;
+    miBoolean reflective;
+    miInteger output_mode;
+    miBoolean occlusion_in_alpha;
+    miScalar falloff;
+    miInteger id_inclexcl, id_nonself;
+};
+
+/* Two unit vectors perpendicular to n and to each other. */
+static void basis(const miVector* n, miVector* a, miVector* b) {
+    miVector axis = fabsf(n->x) < 0.9f ? (miVector){1, 0, 0} : (miVector){0, 1, 0};
+    mi_vector_prod(a, n, &axis);
+    mi_vector_normalize(a);
+    mi_vector_prod(b, n, a);
+}
+
+DLLEXPORT int mib_amb_occlusion_version(void) { return 2; }
+
+DLLEXPORT miBoolean mib_amb_occlusion(miColor* result, miState* state, struct mib_amb_occlusion_params* p) {
+    miInteger samples = *mi_eval_integer(&p->samples), mode = *mi_eval_integer(&p->output_mode);
+    miColor bright = *mi_eval_color(&p->bright), dark = *mi_eval_color(&p->dark);
+    miScalar spread = *mi_eval_scalar(&p->spread), reach = *mi_eval_scalar(&p->max_distance);
+    miScalar falloff = *mi_eval_scalar(&p->falloff), open_share;
+    miVector axis, u, v, origin;
+    miUint n;
+    int instance = 0, open = 0;
+    double s[2];
+    if (state->type == miRAY_SHADOW || state->type == miRAY_DISPLACE) return miFALSE;
+    if (mode != 0) mi_warning("mib_amb_occlusion: output_mode %d is not built yet; occlusion (0) instead", mode);
+    if (falloff != 0 && falloff != 1) mi_warning("mib_amb_occlusion: falloff %g is not built yet; none instead", falloff);
+    if (*mi_eval_integer(&p->id_inclexcl) || *mi_eval_integer(&p->id_nonself))
+        mi_warning("mib_amb_occlusion: the label filters (id_inclexcl, id_nonself) are not built yet");
+    if (samples < 1) samples = 16;
+    if (spread <= 0 || spread > 1) spread = 1;
+    n = (miUint)samples;
+    if (*mi_eval_boolean(&p->reflective)) mi_reflection_dir(&axis, state);
+    else axis = state->normal;
+    basis(&axis, &u, &v);
+    /* Off the surface on the side the axis points to, so the probes do not find it. */
+    origin = state->normal_geom;
+    if (mi_vector_dot(&origin, &axis) < 0) mi_vector_neg(&origin);
+    mi_vector_mul(&origin, (miScalar)(state->shadow_tol > 0 ? state->shadow_tol : 1e-4));
+    mi_vector_add(&origin, &origin, &state->point);
+    while (mi_sample(s, &instance, state, 2, &n)) {
+        /* A point of the disc of radius `spread`, lifted onto the hemisphere: cosine-weighted. */
+        miScalar r = spread * (miScalar)sqrt(s[0]), phi = 2 * (miScalar)M_PI * (miScalar)s[1];
+        miScalar x = r * cosf(phi), y = r * sinf(phi), z = sqrtf(1 - r * r > 0 ? 1 - r * r : 0);
+        miVector dir = {x * u.x + y * v.x + z * axis.x, x * u.y + y * v.y + z * axis.y, x * u.z + y * v.z + z * axis.z};
+        if (!mi_trace_probe(state, &dir, &origin) || (reach > 0 && state->child && state->child->dist > reach)) ++open;
+    }
+    open_share = (miScalar)open / (miScalar)samples;
+    result->r = dark.r + (bright.r - dark.r) * open_share;
+    result->g = dark.g + (bright.g - dark.g) * open_share;
+    result->b = dark.b + (bright.b - dark.b) * open_share;
+    result->a = *mi_eval_boolean(&p->occlusion_in_alpha) ? 1 - open_share : dark.a + (bright.a - dark.a) * open_share;
+    return miTRUE;
+}
