@@ -272,6 +272,40 @@ TEST(BaseShaders, AmbientOcclusionBesideAWall) {
   for (int x : {0, 2, 5, 7}) EXPECT_FLOAT_EQ(at(limited, x, 4)[0], 1.0f) << x;
 }
 
+// mib_lens_clamp on a floor of (0.25, 0.5, 0.75): per component from [0.3, 0.7] onto [0, 1];
+// with `luminance`, the colour scaled so its luminance maps the same way, or the floor colour
+// below the floor.
+TEST(BaseShaders, LensClampMapsOntoTheUnitInterval) {
+  const std::string floor = "material \"m\" \"mib_twosided\" (\"front\" 0.25 0.5 0.75 1) end material\n"
+                            "instance \"i\" \"up\" material \"m\" end instance\n"
+                            "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n";
+  expectColor(renderDown(floor, "lens \"mib_lens_clamp\" (\"floor\" 0.3, \"ceiling\" 0.7)"), 0, 0.5f, 1, 1);
+  const float l = 0.299f * 0.25f + 0.587f * 0.5f + 0.114f * 0.75f, k = (l - 0.3f) / 0.4f / l;
+  expectColor(renderDown(floor, "lens \"mib_lens_clamp\" (\"floor\" 0.3, \"ceiling\" 0.7, \"luminance\" on)"), 0.25f * k,
+              0.5f * k, 0.75f * k, 1);
+  expectColor(renderDown(floor, "lens \"mib_lens_clamp\" (\"floor\" 0.5, \"ceiling\" 0.7, \"luminance\" on, "
+                                "\"floor_color\" 1 0 1 1)"),
+              1, 0, 1, 1);
+}
+
+// mib_lens_stencil over a stencil image of constant value: 0.6 in [0.2, 1] casts the ray and
+// keeps half of it over the floor colour; 0.6 below a floor of 0.7 gives the floor colour.
+TEST(BaseShaders, LensStencilBlendsByTheStencil) {
+  std::string error;
+  const std::string file = writeTexture("stencil", std::vector<float>(16, 0.6f), error);
+  ASSERT_FALSE(file.empty()) << error;
+  const std::string scene = "scalar texture \"st\" \"" + file + "\"\n"
+                            "material \"m\" \"mib_twosided\" (\"front\" 1 1 1 1) end material\n"
+                            "instance \"i\" \"up\" material \"m\" end instance\n"
+                            "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n";
+  const float w = (0.6f - 0.2f) / 0.8f;
+  expectColor(renderDown(scene, "lens \"mib_lens_stencil\" (\"floor\" 0.2, \"ceiling\" 1, \"floor_color\" 0 0 1 1, \"stencil\" \"st\")"),
+              w, w, w + (1 - w), 1);
+  expectColor(renderDown(scene, "lens \"mib_lens_stencil\" (\"floor\" 0.7, \"ceiling\" 1, \"floor_color\" 0 0 1 1, \"stencil\" \"st\")"),
+              0, 0, 1, 1);
+  std::remove(file.c_str());
+}
+
 TEST(BaseShaders, ColorConversionsSpreadOneNumber) {
   auto convert = [](const std::string& shader) {
     return renderDown("material \"m\" \"" + shader + "\" (\"input\" 1 0.5 0.25 0.5, \"factor\" 2) end material\n"
@@ -436,7 +470,7 @@ TEST(BaseShaders, BaseMiAndTheLibraryAgree) {
     EXPECT_TRUE(run.session->shaders().bind({ref}, bound)) << name;
   }
   EXPECT_TRUE(run.errors().empty()) << run.errors().front();
-  EXPECT_GE(declared, 23u);
+  EXPECT_GE(declared, 25u);
 }
 
 }  // namespace
