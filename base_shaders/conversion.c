@@ -1,9 +1,17 @@
 /* Colour conversion: one number of a colour spread into all four channels, times a factor:
  * its alpha (mib_color_alpha), the mean of r g b (mib_color_average), or its intensity with
- * the options' luminance weights (mib_color_intensity). */
+ * the options' luminance weights (mib_color_intensity); and layers of colours composited over
+ * a base (mib_color_mix). */
 #include <shader.h>
 
 struct mib_color_convert_params { miColor input; miScalar factor; };
+struct mib_color_mix_params {
+    miInteger num;
+    miInteger mode[8];
+    miScalar weight[8];
+    miColor color[8];
+    miColor color_base;
+};
 
 static void spread(miColor* result, miScalar v) { result->r = result->g = result->b = result->a = v; }
 
@@ -28,5 +36,38 @@ DLLEXPORT int mib_color_intensity_version(void) { return 1; }
 
 DLLEXPORT miBoolean mib_color_intensity(miColor* result, miState* state, struct mib_color_convert_params* p) {
     spread(result, mi_luminance(state, mi_eval_color(&p->input)) * *mi_eval_scalar(&p->factor));
+    return miTRUE;
+}
+
+static miScalar bound(miScalar v) { return v < 0 ? 0 : v > 1 ? 1 : v; }
+
+DLLEXPORT int mib_color_mix_version(void) { return 1; }
+
+/* Each of the first `num` layers works on the result so far (A) with its colour (B) and
+ * weight (w): 0 blend A (1 - B.a w) + B w, 1 mix A (1 - w) + B w, 2 add A + B w, 3 the same
+ * bounded to [0, 1], 4 multiply A B w, 5 the same bounded, 6 A's colour with B's alpha. */
+DLLEXPORT miBoolean mib_color_mix(miColor* result, miState* state, struct mib_color_mix_params* p) {
+    miInteger num = *mi_eval_integer(&p->num), i;
+    miColor a = *mi_eval_color(&p->color_base);
+    (void)state;
+    if (num > 8) num = 8;
+    for (i = 0; i < num; ++i) {
+        const miColor b = *mi_eval_color(&p->color[i]);
+        const miScalar w = *mi_eval_scalar(&p->weight[i]);
+        float* r = &a.r;
+        const float* c = &b.r;
+        int k;
+        switch (*mi_eval_integer(&p->mode[i])) {
+            case 0: for (k = 0; k < 4; ++k) r[k] = r[k] * (1 - b.a * w) + c[k] * w; break;
+            case 1: for (k = 0; k < 4; ++k) r[k] = r[k] * (1 - w) + c[k] * w; break;
+            case 2: for (k = 0; k < 4; ++k) r[k] = r[k] + c[k] * w; break;
+            case 3: for (k = 0; k < 4; ++k) r[k] = bound(r[k] + c[k] * w); break;
+            case 4: for (k = 0; k < 4; ++k) r[k] = r[k] * c[k] * w; break;
+            case 5: for (k = 0; k < 4; ++k) r[k] = bound(r[k] * c[k] * w); break;
+            case 6: a.a = b.a; break;
+            default: break;
+        }
+    }
+    *result = a;
     return miTRUE;
 }

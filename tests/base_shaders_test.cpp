@@ -306,6 +306,28 @@ TEST(BaseShaders, LensStencilBlendsByTheStencil) {
   std::remove(file.c_str());
 }
 
+// mib_color_mix's modes, layer after layer over the base, by the manual's formulas.
+TEST(BaseShaders, ColorMixCompositesItsLayers) {
+  auto mix = [](const std::string& layers) {
+    return renderDown("material \"m\" \"mib_color_mix\" (" + layers + ") end material\n"
+                      "instance \"i\" \"up\" material \"m\" end instance\n"
+                      "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n");
+  };
+  // mix 0.25 of red over blue, then add half of (0, 1, 0, 0)
+  expectColor(mix("\"num\" 2, \"color_base\" 0 0 1 1, \"mode_0\" 1, \"weight_0\" 0.25, \"color_0\" 1 0 0 1, "
+                  "\"mode_1\" 2, \"weight_1\" 0.5, \"color_1\" 0 1 0 0"),
+              0.25f, 0.5f, 0.75f, 1);
+  // blend: A (1 - B.a w) + B w with B = (0.5, 0.5, 0, 0.5), w = 0.8; then a bounded add
+  const float keep = 1 - 0.5f * 0.8f;
+  expectColor(mix("\"num\" 2, \"color_base\" 1 0 0 1, \"mode_0\" 0, \"weight_0\" 0.8, \"color_0\" 0.5 0.5 0 0.5, "
+                  "\"mode_1\" 3, \"weight_1\" 1, \"color_1\" 1 0 0 0"),
+              std::min(1.0f, keep + 0.4f + 1), 0.4f, 0, keep + 0.4f);
+  // multiply, then take the alpha of the last layer
+  expectColor(mix("\"num\" 2, \"color_base\" 0.5 1 1 1, \"mode_0\" 4, \"weight_0\" 0.5, \"color_0\" 1 0.5 0 1, "
+                  "\"mode_1\" 6, \"color_1\" 0 0 0 0.3"),
+              0.25f, 0.25f, 0, 0.3f);
+}
+
 TEST(BaseShaders, ColorConversionsSpreadOneNumber) {
   auto convert = [](const std::string& shader) {
     return renderDown("material \"m\" \"" + shader + "\" (\"input\" 1 0.5 0.25 0.5, \"factor\" 2) end material\n"
@@ -470,7 +492,7 @@ TEST(BaseShaders, BaseMiAndTheLibraryAgree) {
     EXPECT_TRUE(run.session->shaders().bind({ref}, bound)) << name;
   }
   EXPECT_TRUE(run.errors().empty()) << run.errors().front();
-  EXPECT_GE(declared, 25u);
+  EXPECT_GE(declared, 26u);
 }
 
 }  // namespace
