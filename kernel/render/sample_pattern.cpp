@@ -1,17 +1,12 @@
 #include "render/sample_pattern.h"
 
+#include "base/bit_mix.h"
+
 namespace sandray::render {
 
 uint32_t sampleHash(int px, int py, uint32_t index, uint32_t dimension) {
-  // Integer mixing in the style of a finalizer: every input bit reaches every output bit.
-  uint32_t h = static_cast<uint32_t>(px) * 0x8da6b343u ^ static_cast<uint32_t>(py) * 0xd8163841u ^ index * 0xcb1ab31fu ^
-               dimension * 0x165667b1u;
-  h ^= h >> 16;
-  h *= 0x7feb352du;
-  h ^= h >> 15;
-  h *= 0x846ca68bu;
-  h ^= h >> 16;
-  return h;
+  return mixBits(static_cast<uint32_t>(px) * 0x8da6b343u ^ static_cast<uint32_t>(py) * 0xd8163841u ^
+                 index * 0xcb1ab31fu ^ dimension * 0x165667b1u);
 }
 
 float sampleRandom(int px, int py, uint32_t index, uint32_t dimension) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "base/bit_mix.h"
 #include "shader.h"
 
 namespace {
@@ -22,15 +23,6 @@ double radicalInverse(uint32_t i, unsigned base) {
   return value;
 }
 
-uint32_t mix(uint32_t h) {
-  h ^= h >> 16;
-  h *= 0x7feb352du;
-  h ^= h >> 15;
-  h *= 0x846ca68bu;
-  h ^= h >> 16;
-  return h;
-}
-
 // The rotation of dimension d for this state: from the raster position's bits and the depth.
 double rotation(const miState* state, unsigned d) {
   uint32_t x = 0, y = 0;
@@ -39,7 +31,8 @@ double rotation(const miState* state, unsigned d) {
     std::memcpy(&y, &state->raster_y, sizeof y);
   }
   uint32_t depth = state ? uint32_t(state->reflection_level * 31 + state->refraction_level) : 0;
-  return mix(x * 0x9e3779b9u ^ mix(y + 0x85ebca6bu) ^ depth * 0xc2b2ae35u ^ (d + 1) * 0x27d4eb2fu) / 4294967296.0;
+  return sandray::mixBits(x * 0x9e3779b9u ^ sandray::mixBits(y + 0x85ebca6bu) ^ depth * 0xc2b2ae35u ^ (d + 1) * 0x27d4eb2fu) /
+         4294967296.0;
 }
 
 }  // namespace
