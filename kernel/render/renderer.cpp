@@ -157,24 +157,20 @@ bool Renderer::finiteSample(const miColor& color, float rgba[4]) {
 void Renderer::bindShaders(const db::Database& db) {
   auto bindMaterial = [&](db::Tag tag) {
     if (!tag || materials_.count(tag)) return;
-    plugins::BoundList list;
+    BoundMaterial bound;
     const db::StoredElement* m = db.get(tag);
-    if (m && !shaders_.bind(m->element.shaders, list)) list.clear();
-    materials_.emplace(tag, std::move(list));
+    if (m && !shaders_.bind(m->element.shaders, bound.shaders)) bound.shaders.clear();
+    // Its `volume` list, met by rays that refract into it.
+    if (const mi::Statement* volume = m ? find(m->element, "volume") : nullptr) bound.volume = bindVolume(volume->shaders);
+    materials_.emplace(tag, std::move(bound));
   };
   for (const SceneInstance& si : scene_->instances()) {
     bindMaterial(si.material);
     for (db::Tag t : si.mesh->materials) bindMaterial(t);
   }
-  // Volume shaders: the material's `volume` list, met by rays that refract into it.
-  for (const auto& [tag, list] : materials_) {
-    const db::StoredElement* m = db.get(tag);
-    if (const mi::Statement* volume = m ? find(m->element, "volume") : nullptr)
-      if (miTag v = bindVolume(volume->shaders)) materialVolumes_[tag] = v;
-  }
   // Shadow shaders: the material's `shadow` list (an `opaque` material has none that counts).
   hasShadowShaders_ = false;
-  for (const auto& [tag, list] : materials_) {
+  for (const auto& [tag, material] : materials_) {
     const db::StoredElement* m = db.get(tag);
     if (!m) continue;
     const mi::Statement* shadow = find(m->element, "shadow");
@@ -200,9 +196,9 @@ miTag Renderer::bindVolume(const mi::ShaderList& shaders) {
   return kVolumeTagBase + static_cast<miTag>(volumes_.size() - 1);
 }
 
-const plugins::BoundList* Renderer::materialShaders(db::Tag material) const {
+const Renderer::BoundMaterial* Renderer::boundMaterial(db::Tag material) const {
   auto it = materials_.find(material);
-  return it == materials_.end() || it->second.empty() ? nullptr : &it->second;
+  return it == materials_.end() ? nullptr : &it->second;
 }
 
 bool Renderer::render(const db::Database& db, const db::StoredElement& root, const db::StoredElement& cameraInstance,
@@ -213,7 +209,6 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   lightShaders_.clear();
   shadowShaders_.clear();
   volumes_.clear();
-  materialVolumes_.clear();
   cameraVolume_ = 0;
   auto* cam = static_cast<miCamera*>(shaders_.views().camera(cameraInstance.tag));
   auto* opt = static_cast<miOptions*>(shaders_.views().options(options.tag));

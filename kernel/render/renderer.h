@@ -128,17 +128,22 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   miTag bindVolume(const mi::ShaderList& shaders);  // 0 when there is nothing to bind
   // A zeroed state of this render (camera, options) for a ray of `kind`.
   void startState(miState& state, int kind, const Ray& ray) const;
-  // Whether `face front|back` hides a hit with this object-space normal from a ray along `direction`.
-  bool culls(const SceneInstance& instance, const Vec3& objectNormal, const Vec3& direction) const;
+  // Whether `face front|back` hides a hit with this world-space geometric normal from a ray along `direction`.
+  bool culls(const SceneInstance& instance, const Vec3& normal, const Vec3& direction) const;
   Vec3 areaSample(const SceneLight& light, int index, const miState* surface) const;
   // Binds every material and light shader the scene uses, before threads start.
   void bindShaders(const db::Database& db);
   void reportStatistics(Messages& messages, const SourceLocation& at) const;
-  const plugins::BoundList* materialShaders(db::Tag material) const;
+  // A material's shader list and the tag of its volume list (0 for none), bound once per render.
+  struct BoundMaterial {
+    plugins::BoundList shaders;
+    miTag volume = 0;
+  };
+  const BoundMaterial* boundMaterial(db::Tag material) const;
 
   plugins::ShaderHost& shaders_;
   std::unique_ptr<RenderScene> scene_;
-  std::map<db::Tag, plugins::BoundList> materials_;
+  std::map<db::Tag, BoundMaterial> materials_;
   std::map<db::Tag, plugins::BoundList> lightShaders_;
   std::map<db::Tag, plugins::BoundList> shadowShaders_;  // by material
   bool hasShadowShaders_ = false;
@@ -154,7 +159,6 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   // state->volume as kVolumeTagBase + index, above any database tag.
   static constexpr miTag kVolumeTagBase = 0xF0000000u;
   std::vector<plugins::BoundList> volumes_;
-  std::map<db::Tag, miTag> materialVolumes_;
   miTag cameraVolume_ = 0;
   // The size of a pixel: its angle for perspective cameras, its width for orthographic
   // ones; with the distance a ray has travelled, the width of its cone at a hit (the texture

@@ -200,7 +200,7 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
       origin = Vec3{origin.x + toLight.x * advance, origin.y + toLight.y * advance, origin.z + toLight.z * advance};
       remaining -= advance;
     };
-    if (culls(si, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}, toLight)) {
+    if (culls(si, normalToWorld(si.worldToLocal, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}), toLight)) {
       moveOn();
       if (remaining <= 0) return true;
       continue;

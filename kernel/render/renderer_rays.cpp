@@ -22,10 +22,10 @@ void Renderer::startState(miState& state, int kind, const Ray& ray) const {
   state.dir = mv(ray.direction);
 }
 
-bool Renderer::culls(const SceneInstance& instance, const Vec3& objectNormal, const Vec3& direction) const {
+bool Renderer::culls(const SceneInstance& instance, const Vec3& normal, const Vec3& direction) const {
   char face = instance.face ? instance.face : (options_ ? options_->face : 'a');
   if (face == 'a' || face == 0) return false;
-  bool back = dot(normalToWorld(instance.worldToLocal, objectNormal), direction) > 0;
+  bool back = dot(normal, direction) > 0;
   return (face == 'f' && back) || (face == 'b' && !back);
 }
 
@@ -71,11 +71,8 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return shadeEnvironment(ray, from, result);
     hitInstance = &scene_->instances()[rh.hit.instID[0]];
     // Embree's geometric normal, cross(v1 - v0, v2 - v0), is in the object's space.
-    Vec3 objectNormal{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
-    if (culled >= 64 || !culls(*hitInstance, objectNormal, ray.direction)) {
-      geometric = normalToWorld(hitInstance->worldToLocal, objectNormal);
-      break;
-    }
+    geometric = normalToWorld(hitInstance->worldToLocal, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
+    if (culled >= 64 || !culls(*hitInstance, geometric, ray.direction)) break;
     rh.ray.tnear = rh.ray.tfar * (1 + 1e-6f) + 1e-6f;  // on past the culled side
     rh.ray.tfar = ray.tfar;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -202,11 +199,12 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
   // The ray came through `volume`; a refraction or transparency ray from here goes into the
   // material's own volume unless the material shader says otherwise.
   state.volume = from.volume;
-  if (auto v = materialVolumes_.find(material); v != materialVolumes_.end()) state.refraction_volume = v->second;
+  const BoundMaterial* bound = material ? boundMaterial(material) : nullptr;
+  if (bound) state.refraction_volume = bound->volume;
   bool shaded = false;
-  if (const plugins::BoundList* shaders = material ? materialShaders(material) : nullptr) {
+  if (bound && !bound->shaders.empty()) {
     ++tCounters.shaderCalls;
-    shaded = shaders_.run(*shaders, result, &state);
+    shaded = shaders_.run(bound->shaders, result, &state);
   }
   // The volume the material shader left in the state has the last word, as in mental ray.
   if (state.volume) shaded = runVolume(state.volume, result, &state);
@@ -341,7 +339,8 @@ bool Renderer::traceProbe(void* stateIn, const float* direction, const float* or
   RTCRayHit rh = rayHitFor(ray);
   rtcIntersect1(scene_->top(), &context, &rh);
   for (int culled = 0; rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && culled < 64; ++culled) {
-    if (!culls(scene_->instances()[rh.hit.instID[0]], Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}, ray.direction)) break;
+    const SceneInstance& hit = scene_->instances()[rh.hit.instID[0]];
+    if (!culls(hit, normalToWorld(hit.worldToLocal, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}), ray.direction)) break;
     rh.ray.tnear = rh.ray.tfar * (1 + 1e-6f) + 1e-6f;
     rh.ray.tfar = ray.tfar;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
