@@ -383,8 +383,9 @@ bool RenderScene::reserveArena(const db::Database& db, const std::vector<db::Tag
 }
 
 const SceneLight* RenderScene::light(db::Tag instance) const {
-  auto it = lightIndex_.find(instance);
-  return it == lightIndex_.end() || it->second >= lights().size() ? nullptr : &lights()[it->second];
+  for (const SceneLight& l : lights())
+    if (l.instance == instance) return &l;
+  return nullptr;
 }
 
 void RenderScene::addLight(const db::StoredElement& instance, const db::StoredElement& light, const Matrix4& worldToLocal) {
@@ -577,9 +578,6 @@ bool RenderScene::publishTables(const std::vector<SceneInstance>& instances, con
     return false;
   std::copy(instances.begin(), instances.end(), tables_->instances.begin());
   std::copy(lights.begin(), lights.end(), tables_->lights.begin());
-  // Light shaders ask for their light by instance at every sample: found by index, not by scan.
-  lightIndex_.clear();
-  for (size_t i = 0; i < lights.size(); ++i) lightIndex_.emplace(lights[i].instance, i);
   std::copy(lightInstances_.begin(), lightInstances_.end(), tables_->lightInstances.begin());
   tables_->compiles = compiles;
   return true;

@@ -14,7 +14,6 @@
 #include <map>
 #include <memory>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "base/messages.h"
@@ -144,7 +143,6 @@ class RenderScene {
   std::vector<unsigned> lightInstances_;
   std::vector<LightList> lightLists_;
   std::map<db::Tag, int> instanceLightLists_;  // instance tag -> index into lightLists_
-  std::unordered_map<db::Tag, size_t> lightIndex_;  // light instance tag -> its first SceneLight
   size_t meshesBuilt_ = 0;
   double bvhSeconds_ = 0;
 };
