@@ -73,15 +73,21 @@ DLLEXPORT miBoolean mib_continue(miColor* result, miState* state, void* p) {
 
 DLLEXPORT int mib_transparency_version(void) { return 2; }
 
-DLLEXPORT miBoolean mib_transparency(miColor* result, miState* state, struct mib_transparency_params* p) {
-    const miColor weight = *mi_eval_color(&p->transp);
+/* What is behind, let through by `weight` over `input`; no ray where the weight is all zero. */
+static void see_through(miColor* result, miState* state, const miColor* weight, const miColor* input) {
+    const miColor in = *input; /* copied before the ray, like the weights */
     miColor traced = {0, 0, 0, 0};
-    if (is_black(&weight)) {
-        *result = *mi_eval_color(&p->input);
-        return miTRUE;
+    if (is_black(weight)) {
+        *result = in;
+        return;
     }
     if (!mi_trace_transparent(&traced, state)) traced.r = traced.g = traced.b = traced.a = 0;
-    blend(result, &traced, &weight, mi_eval_color(&p->input));
+    blend(result, &traced, weight, &in);
+}
+
+DLLEXPORT miBoolean mib_transparency(miColor* result, miState* state, struct mib_transparency_params* p) {
+    const miColor weight = *mi_eval_color(&p->transp);
+    see_through(result, state, &weight, mi_eval_color(&p->input));
     return miTRUE;
 }
 
@@ -90,14 +96,8 @@ DLLEXPORT int mib_opacity_version(void) { return 1; }
 /* The input where opaque, what is behind where not: an opacity of o lets 1 - o through. */
 DLLEXPORT miBoolean mib_opacity(miColor* result, miState* state, struct mib_opacity_params* p) {
     const miColor opacity = *mi_eval_color(&p->opacity);
-    miColor through = {1 - opacity.r, 1 - opacity.g, 1 - opacity.b, 1 - opacity.a};
-    miColor traced = {0, 0, 0, 0};
-    if (is_black(&through)) {
-        *result = *mi_eval_color(&p->input);
-        return miTRUE;
-    }
-    if (!mi_trace_transparent(&traced, state)) traced.r = traced.g = traced.b = traced.a = 0;
-    blend(result, &traced, &through, mi_eval_color(&p->input));
+    const miColor through = {1 - opacity.r, 1 - opacity.g, 1 - opacity.b, 1 - opacity.a};
+    see_through(result, state, &through, mi_eval_color(&p->input));
     return miTRUE;
 }
 
