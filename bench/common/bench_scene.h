@@ -1,5 +1,5 @@
 // What the scene benchmarks share: a quiet diagnostic sink, a waved grid of triangles as
-// a .mi trilist, and this process's memory.
+// a .mi trilist, this process's memory, and a session with a renderer.
 #pragma once
 
 #include <sys/resource.h>
@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "base/messages.h"
+#include "cmd/session.h"
+#include "render/renderer.h"
 
 namespace bench {
 
@@ -70,5 +72,20 @@ inline double peakMB() {
   return usage.ru_maxrss / 1024.0;  // KiB on Linux
 }
 
+// A session that finds the bench shaders in `libraryFolder`, with a renderer attached.
+struct RenderingSession {
+  QuietSink sink;
+  sandray::Session session;
+  sandray::render::Renderer renderer;
+  explicit RenderingSession(const std::string& libraryFolder)
+      : session(sink, options(libraryFolder)), renderer(session.shaders()) {
+    session.builder().setRenderHandler(&renderer);
+  }
+  static sandray::SessionOptions options(const std::string& libraryFolder) {
+    sandray::SessionOptions o;
+    o.libraryPaths = {libraryFolder};
+    return o;
+  }
+};
 
 }  // namespace bench

@@ -62,12 +62,9 @@ int main(int argc, char** argv) {
   }
   scene += "instgroup \"root\" " + members + " end instgroup\n";
 
-  bench::QuietSink sink;
-  sandray::SessionOptions options;
-  options.libraryPaths = {argv[1]};
-  sandray::Session session(sink, options);
-  sandray::render::Renderer renderer(session.shaders());
-  session.builder().setRenderHandler(&renderer);
+  bench::RenderingSession run(argv[1]);
+  sandray::Session& session = run.session;
+  sandray::render::Renderer& renderer = run.renderer;
   session.parseText(scene + "render \"root\" \"cam_i\" \"opt\"\n", "bench.mi");
   if (session.messages().errorCount()) return 1;
   const sandray::render::RenderStatistics first = renderer.statistics();

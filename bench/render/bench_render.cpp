@@ -39,12 +39,9 @@ int main(int argc, char** argv) {
       grid.asTrilist() + "instance \"g\" \"grid\" material \"m\" end instance\n"
       "instgroup \"root\" \"cam_i\" \"l_i\" \"g\" end instgroup\n";
   const double baselineMB = bench::residentMB();  // the generated text is already here; sandray is not
-  bench::QuietSink sink;
-  sandray::SessionOptions options;
-  options.libraryPaths = {argv[1]};
-  sandray::Session session(sink, options);
-  sandray::render::Renderer renderer(session.shaders());
-  session.builder().setRenderHandler(&renderer);
+  bench::RenderingSession run(argv[1]);
+  sandray::Session& session = run.session;
+  sandray::render::Renderer& renderer = run.renderer;
   renderer.setThreads(1);
   session.parseText(scene + "render \"root\" \"cam_i\" \"opt\"\n", "bench.mi");
   if (session.messages().errorCount()) return 1;
