@@ -120,9 +120,6 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   // Shades what `rh` (intersected along `ray`) hit, after face culling, or the environment;
   // then the volume the ray came through.
   bool shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, miColor* result);
-  // Moves `rh` on past the faces `face front|back` hides; the visible hit's world-space
-  // geometric normal (unset when nothing is hit).
-  Vec3 firstVisibleHit(const Ray& ray, RTCRayHit& rh) const;
   bool shadeEnvironment(const Ray& ray, const RaySource& from, miColor* result);
   // The hit being shaded on this thread (innermost); null outside a hit.
   static const ShadingFootprint* currentFootprint();

@@ -61,12 +61,18 @@ bool Renderer::runVolume(miTag volume, miColor* result, miState* state) {
   return shaders_.run(list, result, state);
 }
 
-Vec3 Renderer::firstVisibleHit(const Ray& ray, RTCRayHit& rh) const {
-  for (int culled = 0; rh.hit.geomID != RTC_INVALID_GEOMETRY_ID; ++culled) {
-    const SceneInstance& hit = scene_->instances()[rh.hit.instID[0]];
+bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, miColor* result) {
+  miState* parent = from.parent;
+  const int kind = from.kind;
+  // `face front` or `face back` (options, or the instance's own) skips hits on the other side.
+  const SceneInstance* hitInstance = nullptr;
+  Vec3 geometric;
+  for (int culled = 0;; ++culled) {
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return shadeEnvironment(ray, from, result);
+    hitInstance = &scene_->instances()[rh.hit.instID[0]];
     // Embree's geometric normal, cross(v1 - v0, v2 - v0), is in the object's space.
-    Vec3 geometric = normalToWorld(hit.worldToLocal, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
-    if (culled >= 64 || !culls(hit, geometric, ray.direction)) return geometric;
+    geometric = normalToWorld(hitInstance->worldToLocal, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
+    if (culled >= 64 || !culls(*hitInstance, geometric, ray.direction)) break;
     rh.ray.tnear = rh.ray.tfar * (1 + 1e-6f) + 1e-6f;  // on past the culled side
     rh.ray.tfar = ray.tfar;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -75,16 +81,8 @@ Vec3 Renderer::firstVisibleHit(const Ray& ray, RTCRayHit& rh) const {
     rtcInitIntersectContext(&context);
     rtcIntersect1(scene_->top(), &context, &rh);
   }
-  return Vec3{};
-}
-
-bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, miColor* result) {
-  miState* parent = from.parent;
-  const int kind = from.kind;
-  Vec3 geometric = firstVisibleHit(ray, rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return shadeEnvironment(ray, from, result);
   ++tCounters.hits;
-  const SceneInstance& si = scene_->instances()[rh.hit.instID[0]];
+  const SceneInstance& si = *hitInstance;
   const Mesh& mesh = *si.mesh;
   uint32_t prim = rh.hit.primID;
   uint32_t i0 = 0, i1 = 0, i2 = 0;  // the vertices, read only when there is per-vertex data
@@ -340,7 +338,15 @@ bool Renderer::traceProbe(void* stateIn, const float* direction, const float* or
   rtcInitIntersectContext(&context);
   RTCRayHit rh = rayHitFor(ray);
   rtcIntersect1(scene_->top(), &context, &rh);
-  Vec3 geometric = firstVisibleHit(ray, rh);
+  for (int culled = 0; rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && culled < 64; ++culled) {
+    const SceneInstance& hit = scene_->instances()[rh.hit.instID[0]];
+    if (!culls(hit, normalToWorld(hit.worldToLocal, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}), ray.direction)) break;
+    rh.ray.tnear = rh.ray.tfar * (1 + 1e-6f) + 1e-6f;
+    rh.ray.tfar = ray.tfar;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_->top(), &context, &rh);
+  }
   // The hit goes into a state of this thread's that stays valid until its next probe.
   thread_local miState probe;
   startState(probe, miRAY_PROBE, ray);
@@ -350,6 +356,7 @@ bool Renderer::traceProbe(void* stateIn, const float* direction, const float* or
   state->child = &probe;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   const SceneInstance& si = scene_->instances()[rh.hit.instID[0]];
+  Vec3 geometric = normalToWorld(si.worldToLocal, Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
   if (dot(geometric, ray.direction) > 0) {
     geometric = Vec3{-geometric.x, -geometric.y, -geometric.z};
     probe.inv_normal = miTRUE;
