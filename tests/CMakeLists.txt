@@ -126,3 +126,15 @@ target_compile_definitions(sandray_sandbox_tests PRIVATE
   SANDRAY_HOSTILE_LIBRARY="$<TARGET_FILE:hostile_shaders>"
   SANDRAY_SANDBOX_CASES="${CMAKE_CURRENT_SOURCE_DIR}/sandbox")
 gtest_discover_tests(sandray_sandbox_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Where methods fail (tests/stability_test.cpp), on the scenes of scripts/bench accuracy.
+add_executable(sandray_stability_tests stability_test.cpp)
+target_link_libraries(sandray_stability_tests PRIVATE sandray::accuracy_support sandray::warnings GTest::gtest_main)
+add_dependencies(sandray_stability_tests sandray base accuracy_shaders)
+target_compile_definitions(sandray_stability_tests PRIVATE
+  SANDRAY_EXECUTABLE="$<TARGET_FILE:sandray>"
+  SANDRAY_BASE_SHADER_DIR="$<TARGET_FILE_DIR:base>"
+  SANDRAY_BASE_SHADER_SOURCE="${CMAKE_SOURCE_DIR}/base_shaders"
+  SANDRAY_ACCURACY_SHADER_DIR="$<TARGET_FILE_DIR:accuracy_shaders>"
+  SANDRAY_ACCURACY_SHADER_SOURCE="${CMAKE_SOURCE_DIR}/bench/accuracy")
+gtest_discover_tests(sandray_stability_tests DISCOVERY_TIMEOUT 60)

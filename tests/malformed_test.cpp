@@ -555,6 +555,13 @@ TEST(Malformed, HoleTooEarly) {
             "t.mi:5:11: a polygon or hole needs at least 3 vertices before 'hole'");
 }
 
+TEST(Malformed, NanOrInfinityInAGroupVector) {
+  EXPECT_EQ(firstError("object \"o\"\n  group\n    0 0 0\n    1 nan 0\n"),
+            "t.mi:4:7: 'nan' is not a finite number: every vector component of a group must be one");
+  EXPECT_EQ(firstError("object \"o\"\n  group\n    0 0 0\n    Inf 1 0\n"),
+            "t.mi:4:5: 'Inf' is not a finite number: every vector component of a group must be one");
+}
+
 TEST(Malformed, VertexAfterPolygons) {
   EXPECT_EQ(firstError("object \"o\"\n  group\n    0 0 0 1 0 0 0 1 0\n    v 0 v 1\n    c 0 1 1\n    v 2\n"
                        "  end group\nend object\n"),

@@ -1,5 +1,7 @@
 // Objects: flags, polygon groups (vectors, vertices, polygons) and triangle lists.
 // This is the hot path for large scenes: values go straight into flat arrays.
+#include <algorithm>
+#include <cctype>
 #include <limits>
 
 #include "mi/parser.h"
@@ -75,13 +77,22 @@ void Parser::parseGroup(ObjectGroup& g, bool tagged) {
     g.hasMerge = true;
     g.merge = expectNumber("a merge distance after 'merge'");
   }
-  // Vectors: triples of numbers.
+  // Vectors: triples of numbers. C's printf writes NaN and infinity as words, which an
+  // exporter may pass on: named as what they are rather than as a misplaced polygon.
+  auto rejectNonFinite = [&](const Token& c) {
+    std::string w = c.is(TokenKind::Symbol) ? c.text : "";
+    std::transform(w.begin(), w.end(), w.begin(), [](unsigned char ch) { return std::tolower(ch); });
+    if (w == "nan" || w == "inf" || w == "infinity")
+      fail(c.location, "'" + c.text + "' is not a finite number: every vector component of a group must be one");
+  };
   for (;;) {
     const Token& t = peek();
+    rejectNonFinite(t);
     if (!t.isNumber()) break;
     float xyz[3];
     for (int i = 0; i < 3; ++i) {
       const Token& c = peek();
+      rejectNonFinite(c);
       if (!c.isNumber())
         fail(c.location, "expected a vector (3 numbers) in group, found " + c.describe() + " after " + std::to_string(i) +
                              (i == 1 ? " number" : " numbers"));

@@ -1,0 +1,77 @@
+#include "image_measures.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace sandray::accuracy {
+
+Image readImage(const std::string& path, std::string* error) {
+  OIIO::ImageBuf buf(path);
+  Image image;
+  if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
+    if (error) *error = buf.geterror();
+    return image;
+  }
+  const OIIO::ImageSpec& spec = buf.spec();
+  image.width = spec.width;
+  image.height = spec.height;
+  image.channels = spec.nchannels;
+  image.pixels.resize(size_t(spec.width) * spec.height * spec.nchannels);
+  buf.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, image.pixels.data());
+  return image;
+}
+
+Difference difference(const std::string& a, const std::string& reference) {
+  OIIO::ImageBuf A(a), B(reference);
+  Difference d;
+  if (!A.read(0, 0, true, OIIO::TypeDesc::FLOAT) || !B.read(0, 0, true, OIIO::TypeDesc::FLOAT)) return d;
+  if (A.spec().width != B.spec().width || A.spec().height != B.spec().height || A.nchannels() < 3 || B.nchannels() < 3)
+    return d;
+  OIIO::ROI rgb = A.roi();
+  rgb.chbegin = 0;
+  rgb.chend = 3;
+  OIIO::ImageBufAlgo::CompareResults r = OIIO::ImageBufAlgo::compare(A, B, 0.0f, 0.0f, rgb);
+  d.rmse = r.rms_error;
+  d.maxError = r.maxerror;
+  d.comparable = !r.error;
+  return d;
+}
+
+EdgeMeasure measureEdge(const Image& image, int fromColumn) {
+  EdgeMeasure m;
+  std::vector<double> widths;
+  for (int y = 0; y < image.height; ++y) {
+    // Where the row first rises through `level`, between columns, linearly.
+    auto crossing = [&](double level) {
+      for (int x = std::max(1, fromColumn); x < image.width; ++x) {
+        double a = image.at(x - 1, y)[0], b = image.at(x, y)[0];
+        if (a < level && b >= level) return x - 1 + (level - a) / (b - a);
+      }
+      return -1.0;
+    };
+    double low = crossing(0.1), high = crossing(0.9);
+    for (int x = std::max(0, fromColumn); x < image.width; ++x) {
+      m.overshoot = std::max(m.overshoot, double(image.at(x, y)[0]) - 1);
+      m.undershoot = std::max(m.undershoot, -double(image.at(x, y)[0]));
+    }
+    if (low >= 0 && high >= low) widths.push_back(high - low);
+  }
+  m.rows = static_cast<int>(widths.size());
+  if (!widths.empty()) {
+    std::sort(widths.begin(), widths.end());
+    m.widthPixels = widths[widths.size() / 2];
+  }
+  return m;
+}
+
+size_t countPixels(const Image& image, const std::function<bool(const float*)>& test) {
+  size_t n = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) n += test(image.at(x, y)) ? 1 : 0;
+  return n;
+}
+
+}  // namespace sandray::accuracy

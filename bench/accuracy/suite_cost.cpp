@@ -1,0 +1,107 @@
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "generated_scenes.h"
+#include "suites.h"
+
+namespace sandray::accuracy {
+
+namespace {
+
+// In-process and sandboxed renders of one scene, alternating run by run.
+struct Pair {
+  Measured inProcess, sandboxed;
+};
+Pair alternate(BenchContext& bench, const std::string& scene, const std::string& name) {
+  std::vector<double> wall[2], render[2];
+  Pair p;
+  for (int r = 0; r < bench.runs(); ++r)
+    for (int s = 0; s < 2; ++s) {
+      Measured m = bench.render(scene, name + (s ? "_sandboxed" : "_in_process"),
+                                {"-threads", "2", "-sandbox", s ? "all" : "off"}, 1);
+      wall[s].push_back(m.wallSeconds);
+      render[s].push_back(m.renderSeconds);
+      (s ? p.sandboxed : p.inProcess) = m;
+    }
+  for (int s = 0; s < 2; ++s) {
+    Measured& m = s ? p.sandboxed : p.inProcess;
+    m.wallSeconds = median(wall[s]);
+    m.renderSeconds = median(render[s]);
+  }
+  return p;
+}
+
+std::string triangles(int cells) { return std::to_string(2 * cells * cells); }
+
+}  // namespace
+
+void sandboxCost(BenchContext& bench) {
+  std::vector<std::string> rows;
+  bench.summary("### Sandbox cost (bench_shaders' Lambert grid, two threads; in-process against `-sandbox all`)\n");
+  bench.summary("A worker's job is one row of sample cells, so the job grows with the image width: the first four "
+                "rows vary the resolution at 100,352 triangles, the others the triangles at 640 x 360.\n");
+  bench.summary("| pixels | triangles | in-process wall s | sandboxed wall s | wall ratio | in-process render s | "
+                "sandboxed render s | render ratio |\n| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+  auto measure = [&](const std::string& axis, int cells, int width, int height) {
+    const std::string name = format("sandbox_%d_%dx%d", cells, width, height);
+    Pair p = alternate(bench, bench.writeScene(name, lambertGridScene(cells, width, height)), name);
+    const double wallRatio = p.sandboxed.wallSeconds / p.inProcess.wallSeconds;
+    const double renderRatio = p.sandboxed.renderSeconds / p.inProcess.renderSeconds;
+    rows.push_back(format("%s,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", axis.c_str(), width * height, triangles(cells).c_str(),
+                          p.inProcess.wallSeconds, p.sandboxed.wallSeconds, wallRatio, p.inProcess.renderSeconds,
+                          p.sandboxed.renderSeconds, renderRatio));
+    bench.summary(format("| %dx%d | %s | %.3f | %.3f | %.3f | %.4f | %.4f | %.3f |", width, height,
+                         triangles(cells).c_str(), p.inProcess.wallSeconds, p.sandboxed.wallSeconds, wallRatio,
+                         p.inProcess.renderSeconds, p.sandboxed.renderSeconds, renderRatio));
+  };
+  for (int width : {160, 320, 640, 1280}) measure("resolution", 224, width, width * 9 / 16);
+  for (int cells : {22, 71, 224, 707}) measure("triangles", cells, 640, 360);
+  bench.writeCsv("sandbox", "axis,pixels,triangles,in_process_wall_s,sandboxed_wall_s,wall_ratio,in_process_render_s,"
+                            "sandboxed_render_s,render_ratio",
+                 rows);
+  bench.summary("");
+}
+
+void scaling(BenchContext& bench) {
+  std::vector<std::string> rows;
+  bench.summary("### Scaling (320 x 180 unless said; reading, preparing (incl. BVH builds) and rendering)\n");
+  bench.summary("| what | count | triangles | read s | prepare s | render s | wall s |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
+  auto row = [&](const char* what, long count, const std::string& tris, const Measured& m) {
+    rows.push_back(format("%s,%ld,%s,%.4f,%.4f,%.4f,%.4f", what, count, tris.c_str(), m.readSeconds, m.compileSeconds,
+                          m.renderSeconds, m.wallSeconds));
+    bench.summary(format("| %s | %ld | %s | %.4f | %.4f | %.4f | %.3f |", what, count, tris.c_str(), m.readSeconds,
+                         m.compileSeconds, m.renderSeconds, m.wallSeconds));
+  };
+  // Triangles, 10^3 .. 10^7 (ACCURACY_MAX_TRIANGLES lowers the top on a small machine).
+  const double maxTriangles = std::getenv("ACCURACY_MAX_TRIANGLES") ? std::atof(std::getenv("ACCURACY_MAX_TRIANGLES")) : 1e7;
+  for (int cells : {22, 71, 224, 707, 2236}) {
+    if (2.0 * cells * cells > maxTriangles * 1.01) break;
+    const std::string name = format("triangles_%d", cells);
+    std::string text = lambertGridScene(cells, 320, 180);
+    Measured m = bench.render(bench.writeScene(name, text), name, {"-sandbox", "off"});
+    row("triangles", 2L * cells * cells, triangles(cells), m);
+  }
+  for (int count : {1, 10, 100, 1000, 10000, 100000}) {
+    const std::string name = format("instances_%d", count);
+    Measured m = bench.render(bench.writeScene(name, instancesScene(count)), name, {});
+    row("instances", count, std::to_string(200L * count), m);
+  }
+  double base = 0, most = 0;
+  for (int count : {0, 10, 100, 1000, 10000}) {
+    const std::string name = format("unused_%d", count);
+    Measured m = bench.render(bench.writeScene(name, unusedDeclarationsScene(count)), name, {});
+    row("unused declarations", count, "20000", m);
+    const double work = m.compileSeconds + m.renderSeconds;
+    if (count == 0) base = work;
+    most = work;
+  }
+  bench.writeCsv("scaling", "what,count,triangles,read_s,prepare_s,render_s,wall_s", rows);
+  bench.summary(format("\nWith 10,000 unused shader declarations, materials, objects and instances the scene "
+                       "prepares and renders in %.4f s against %.4f s without them: **%.2fx**; only reading their "
+                       "text costs time.\n",
+                       most, base, most / base));
+}
+
+}  // namespace sandray::accuracy

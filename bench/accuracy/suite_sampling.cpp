@@ -1,0 +1,167 @@
+#include <algorithm>
+#include <cmath>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "image_measures.h"
+#include "suites.h"
+
+namespace sandray::accuracy {
+
+namespace {
+
+struct Point {
+  double x, rmse;  // x: seconds or samples per pixel
+};
+
+// Where a curve (x: time or samples) first reaches `target`, interpolated in log-log
+// between its neighbours; a negative number when it never does.
+double whereReaches(std::vector<Point> curve, double target) {
+  std::sort(curve.begin(), curve.end(), [](const Point& a, const Point& b) { return a.x < b.x; });
+  for (size_t i = 0; i < curve.size(); ++i) {
+    if (curve[i].rmse > target) continue;
+    if (i == 0) return curve[0].x;
+    const Point &a = curve[i - 1], &b = curve[i];
+    double f = (std::log(target) - std::log(a.rmse)) / (std::log(b.rmse) - std::log(a.rmse));
+    return std::exp(std::log(a.x) + f * (std::log(b.x) - std::log(a.x)));
+  }
+  return -1;
+}
+
+const int kAaPixels = 384 * 288;
+
+}  // namespace
+
+double eyeRays(const std::string& log) {
+  std::smatch m;
+  return std::regex_search(log, m, std::regex("([0-9]+) eye rays")) ? std::stod(m[1]) : 0;
+}
+
+void antiAliasing(BenchContext& bench) {
+  const std::string scene = bench.scene("aa.mi");
+  Measured reference = bench.render(scene, "aa_reference", {"-samples", "4", "4"}, 1);
+  std::vector<std::string> rows;
+  std::vector<Point> uniform;
+  double uniform16Seconds = 0, uniform16Rmse = 0, bestSpp = -1;
+  for (int level = 0; level <= 3; ++level) {
+    const std::string l = std::to_string(level);
+    Measured m = bench.render(scene, "aa_uniform" + l, {"-samples", l, l});
+    Difference d = difference(m.image, reference.image);
+    const double spp = eyeRays(m.log) / kAaPixels;
+    rows.push_back(format("uniform,%d %d,-,%.2f,%.5f,%.6f,%.5f", level, level, spp, m.renderSeconds, d.rmse, d.maxError));
+    if (level == 2) uniform16Seconds = m.renderSeconds, uniform16Rmse = d.rmse;
+  }
+  bench.summary("### Anti-aliasing (`bench/scenes/aa.mi`, 384 x 288, box filter; reference: 256 samples per pixel)\n");
+  bench.summary("| method | samples | contrast | samples per pixel | render s | RMSE | max error |\n| --- | --- | --- | ---: | ---: | ---: | ---: |");
+  for (const std::string& r : rows) {
+    std::string cells = std::regex_replace(r, std::regex(","), " | ");
+    bench.summary("| " + cells + " |");
+  }
+  double best = -1;
+  std::string bestCurve;
+  for (int minLevel : {-1, 0, 1}) {
+    std::vector<Point> curve, bySamples;
+    for (const char* contrast : {"0.5", "0.2", "0.1", "0.05", "0.02"}) {
+      const std::string mn = std::to_string(minLevel);
+      Measured m = bench.render(scene, "aa_adaptive" + mn + "_" + contrast,
+                                {"-samples", mn, "3", "-contrast", contrast, contrast, contrast, contrast});
+      Difference d = difference(m.image, reference.image);
+      const double spp = eyeRays(m.log) / kAaPixels;
+      std::string row = format("adaptive %d..3,%d 3,%s,%.2f,%.5f,%.6f,%.5f", minLevel, minLevel, contrast, spp,
+                               m.renderSeconds, d.rmse, d.maxError);
+      rows.push_back(row);
+      bench.summary("| " + std::regex_replace(row, std::regex(","), " | ") + " |");
+      curve.push_back({m.renderSeconds, d.rmse});
+      bySamples.push_back({spp, d.rmse});
+    }
+    double t = whereReaches(curve, uniform16Rmse);
+    if (t > 0 && (best < 0 || t < best))
+      best = t, bestSpp = whereReaches(bySamples, uniform16Rmse), bestCurve = format("adaptive %d..3", minLevel);
+  }
+  bench.writeCsv("aa", "method,samples,contrast,spp,render_s,rmse,max_error", rows);
+  if (best > 0)
+    bench.summary(format("\nAdaptive sampling (%s) reaches the RMSE of uniform 16 samples per pixel (%.5f) in %.3f s "
+                         "against %.3f s: **%.2fx** its time (goal <= 0.4x), with %.1f samples per pixel "
+                         "(%.2fx as many).\n",
+                         bestCurve.c_str(), uniform16Rmse, best, uniform16Seconds, best / uniform16Seconds, bestSpp,
+                         bestSpp / 16));
+  else
+    bench.summary(format("\nNo adaptive setting reached the RMSE of uniform 16 samples per pixel (%.5f).\n", uniform16Rmse));
+}
+
+void areaLightNoise(BenchContext& bench) {
+  const std::string lambert = "\"mib_illum_lambert\" (\"diffuse\" 1 1 1, \"lights\" [\"light_i\"])";
+  const std::string closedForm =
+      "\"acc_polygon_irradiance\" (\"radiance\" 2 2 2, \"c0\" -0.5 -0.7 3, \"c1\" 1.5 -0.7 3, \"c2\" 1.5 1.3 3, "
+      "\"c3\" -0.5 1.3 3)";
+  Measured exact = bench.render(bench.variant("area_light.mi", lambert, closedForm), "area_closed_form", {}, 1);
+  std::vector<std::string> rows;
+  bench.summary("### Area-light noise (`bench/scenes/area_light.mi`, 160 x 120, one eye ray per pixel; "
+                "error against Lambert's closed form)\n");
+  bench.summary("| light samples | render s | RMSE | max error | RMSE x sqrt(N) |\n| ---: | ---: | ---: | ---: | ---: |");
+  double firstRmse = 0, sxy = 0, sx = 0, sy = 0, sxx = 0;
+  int n = 0;
+  for (int side : {1, 2, 4, 8, 16, 32}) {
+    const std::string k = std::to_string(side);
+    Measured m = bench.render(bench.variant("area_light.mi", "rectangle 2 0 0 0 2 0 8 8", "rectangle 2 0 0 0 2 0 " + k + " " + k),
+                              "area_" + k, {});
+    Difference d = difference(m.image, exact.image);
+    const int samples = side * side;
+    if (side == 1) firstRmse = d.rmse;
+    rows.push_back(format("%d,%.5f,%.6f,%.5f,%.6f", samples, m.renderSeconds, d.rmse, d.maxError, firstRmse / std::sqrt(samples)));
+    bench.summary(format("| %d | %.4f | %.6f | %.5f | %.4f |", samples, m.renderSeconds, d.rmse, d.maxError,
+                         d.rmse * std::sqrt(double(samples))));
+    double x = std::log(double(samples)), y = std::log(d.rmse);
+    sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
+  }
+  bench.writeCsv("area_light", "light_samples,render_s,rmse,max_error,inverse_sqrt_n", rows);
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  bench.summary(format("\nRMSE falls as N^%.2f (least squares over N = 1..1024; independent samples would give "
+                       "N^-0.50: the light's samples are stratified).\n",
+                       slope));
+}
+
+void pixelFilters(BenchContext& bench) {
+  const std::string scene = bench.scene("edge.mi");
+  Measured reference = bench.render(scene, "edge_reference", {"-samples", "4", "4", "-filter", "box", "1", "1"}, 1);
+  std::vector<std::string> rows;
+  bench.summary("### Pixel filters (`bench/scenes/edge.mi`, 128 x 96, mental ray's default widths; error against the "
+                "pixel-area average of 256 samples per pixel; edge width and ringing at 16 samples per pixel)\n");
+  bench.summary("| filter | 10%-90% edge width (pixels) | overshoot | undershoot | render s at 16 spp | RMSE at 16 spp |\n"
+                "| --- | ---: | ---: | ---: | ---: | ---: |");
+  for (const char* filter : {"box", "triangle", "gauss", "mitchell", "lanczos"}) {
+    for (int level = 0; level <= 3; ++level) {
+      const std::string l = std::to_string(level);
+      Measured m = bench.render(scene, std::string("edge_") + filter + l, {"-samples", l, l, "-filter", filter});
+      Difference d = difference(m.image, reference.image);
+      EdgeMeasure e = measureEdge(readImage(m.image));
+      rows.push_back(format("%s,%d,%.5f,%.6f,%.5f,%.3f,%.4f,%.4f", filter, 1 << (2 * level), m.renderSeconds, d.rmse,
+                            d.maxError, e.widthPixels, e.overshoot, e.undershoot));
+      if (level == 2)
+        bench.summary(format("| %s | %.2f | %.4f | %.4f | %.4f | %.5f |", filter, e.widthPixels, e.overshoot,
+                             e.undershoot, m.renderSeconds, d.rmse));
+    }
+  }
+  bench.writeCsv("filters", "filter,spp,render_s,rmse,max_error,edge_width_px,overshoot,undershoot", rows);
+  bench.summary("");
+}
+
+void traceDepth(BenchContext& bench) {
+  const std::string scene = bench.scene("trace_depth.mi");
+  Measured reference = bench.render(scene, "depth_reference", {"-trace_depth", "16", "16", "16"}, 1);
+  std::vector<std::string> rows;
+  bench.summary("### Trace depth (`bench/scenes/trace_depth.mi`, 160 x 120; error against depth 16)\n");
+  bench.summary("| depth | render s | RMSE | max error |\n| ---: | ---: | ---: | ---: |");
+  for (int depth = 1; depth <= 8; ++depth) {
+    const std::string d = std::to_string(depth);
+    Measured m = bench.render(scene, "depth_" + d, {"-trace_depth", d, d, d});
+    Difference diff = difference(m.image, reference.image);
+    rows.push_back(format("%d,%.5f,%.6f,%.5f", depth, m.renderSeconds, diff.rmse, diff.maxError));
+    bench.summary(format("| %d | %.4f | %.6f | %.5f |", depth, m.renderSeconds, diff.rmse, diff.maxError));
+  }
+  bench.writeCsv("trace_depth", "depth,render_s,rmse,max_error", rows);
+  bench.summary(format("\nDepth 16 itself: %.4f s.\n", reference.renderSeconds));
+}
+
+}  // namespace sandray::accuracy
