@@ -47,6 +47,8 @@ struct WorkerChannel {
   uint32_t protocol;
   uint32_t layout;    // kChannelLayout: host and worker of one build
   uint32_t callOnly;  // 1: no render scene; the snapshot ends in a `call` statement, run while it is read
+  uint32_t geometryOnly;  // 1 (with callOnly): run the geometry shader of `geometryInstance`, write what it made
+  char geometryInstance[512];
   uint32_t loadImageModule;  // 1: the scene has image textures: load the OpenImageIO module before lockdown
   char arenaName[128];
   uint64_t arenaRoot;
@@ -57,6 +59,7 @@ struct WorkerChannel {
   uint64_t addressSpaceLimit;  // bytes of address space the worker may add after start-up; 0: none
   uint64_t snapshotOffset, snapshotSize;    // the scene snapshot (.mi text), in this block
   uint64_t readableOffset, readableSize;    // folders it may read, one per line, in this block
+  uint64_t resultOffset, resultCapacity;    // where a geometry worker writes its elements (.mi text)
   uint32_t quarantineCount;
   char quarantined[kMaxQuarantined][96];  // shaders that run as the error shader
 
@@ -70,6 +73,7 @@ struct WorkerChannel {
   Breadcrumb breadcrumbs[kMaxBreadcrumbs];
   std::atomic<uint32_t> stop;             // 1: every slot's thread exits at its next request
   render::RenderStatistics counters;      // the worker's shading counts, after each job
+  std::atomic<uint64_t> resultSize;       // bytes of .mi text in the result area, set before Ready
   uint32_t slotCount;                     // set by the host; the slots follow the block's header
 };
 

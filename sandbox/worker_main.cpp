@@ -17,7 +17,9 @@
 #include <sstream>
 #include <thread>
 
+#include "cmd/geometry_shaders.h"
 #include "cmd/session.h"
+#include "mi/echo_writer.h"
 #include "plugins/crash_breadcrumb.h"
 #include "render/oiio_module.h"
 #include "render/renderer.h"
@@ -126,6 +128,26 @@ int setupFailed(WorkerChannel& channel, const std::string& problem) {
   channel.state.store(uint32_t(WorkerState::SetupFailed), std::memory_order_release);
   wakeAll(channel.state);
   return 3;
+}
+
+// Runs the geometry shader of `instance` on the snapshot; `made` gets what it defined, as
+// canonical .mi, for the host to check and define.
+bool runGeometryShaderOf(const std::string& instance, Session& session, std::string& made, std::string& problem) {
+  const db::StoredElement* inst = session.database().find(instance);
+  if (!inst || inst->element.kind != sandray::mi::ElementKind::Instance) {
+    problem = "the scene snapshot has no instance \"" + instance + "\"";
+    return false;
+  }
+  db::GeometryResult result;
+  if (!runGeometryShaderHere(session.database(), session.shaders(), inst->tag, nullptr, nullptr, session.messages(),
+                             result)) {
+    problem = "the geometry shader of instance \"" + instance + "\" cannot be bound";
+    return false;
+  }
+  sandray::mi::MiFormatter out(made);
+  for (const std::string& name : result.names)
+    if (const db::StoredElement* e = session.database().find(name)) out.element(e->element, false);
+  return true;
 }
 
 // One shading thread: the jobs of slot `slot` until the host asks to stop (or disappears).
@@ -242,6 +264,16 @@ int main(int argc, char** argv) {
   // 4. The scene's elements and libraries: shader code loads and runs only now (a `call`
   // statement at the end of the snapshot runs as it is read).
   session.parseText(std::string(base + channel.snapshotOffset, channel.snapshotSize), "<sandbox snapshot>");
+  if (callOnly && channel.geometryOnly) {
+    std::string made;
+    if (!runGeometryShaderOf(text(channel.geometryInstance, sizeof channel.geometryInstance), session, made, problem))
+      return setupFailed(channel, problem);
+    if (!inBlock(channel.resultOffset, channel.resultCapacity) || made.size() > channel.resultCapacity)
+      return setupFailed(channel, "what the geometry shader made (" + std::to_string(made.size()) +
+                                      " bytes of .mi) does not fit the result area");
+    std::memcpy(static_cast<char*>(block) + channel.resultOffset, made.data(), made.size());
+    channel.resultSize.store(made.size(), std::memory_order_release);
+  }
   if (callOnly) {
     channel.state.store(uint32_t(WorkerState::Ready), std::memory_order_release);
     wakeAll(channel.state);

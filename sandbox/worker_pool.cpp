@@ -246,6 +246,32 @@ bool WorkerPool::runCall(const db::Database& db, const std::string& statement, c
   return false;
 }
 
+bool WorkerPool::runGeometry(const db::Database& db, const std::string& instance, const SourceLocation& at,
+                             Messages& messages, std::string& elements) {
+  WorkerLaunch launch;
+  describeScene(db, {}, messages.level(), launch);
+  launch.callOnly = true;
+  launch.geometryInstance = instance;
+  launch.resultCapacity = kGeometryResultBytes;  // a sparse file: pages cost only once written
+  const double seconds = settings_.jobTimeoutSeconds > 0 ? settings_.jobTimeoutSeconds : 20;
+  launch.setupTimeout = std::chrono::milliseconds(int64_t(1000 * (60 + seconds)));
+  WorkerProcess worker;
+  WorkerFailure failure;
+  if (worker.start(launch, messages, failure)) {
+    const bool fits = worker.result(elements);
+    worker.stop(messages);
+    if (fits) return true;
+    messages.error(Module::Sandbox, at,
+                   "instance \"" + instance + "\": the sandbox worker that ran its geometry shader claimed more "
+                   "text than its result area holds; nothing it made is used");
+    return false;
+  }
+  messages.error(Module::Sandbox, at,
+                 "instance \"" + instance + "\": its geometry shader failed in the sandbox worker: " + failure.describe());
+  recordFailure(failure);
+  return false;
+}
+
 bool WorkerPool::recordFailure(const WorkerFailure& failure) {
   std::lock_guard<std::mutex> hold(lock_);
   failures_.push_back(failure);

@@ -35,6 +35,11 @@ class WorkerPool final : public render::SandboxEngine, public SandboxedCallHandl
   // A `call` statement of sandboxed shaders: one worker reads the scene as it is now and runs it.
   bool runCall(const db::Database& db, const std::string& statement, const SourceLocation& at,
                Messages& messages) override;
+  // A geometry shader of a sandboxed library: one worker reads the scene as it is now, runs it
+  // and writes what it made (at most kGeometryResultBytes of .mi text) for the host to check.
+  bool runGeometry(const db::Database& db, const std::string& instance, const SourceLocation& at, Messages& messages,
+                   std::string& elements) override;
+  static constexpr size_t kGeometryResultBytes = size_t(256) << 20;
 
   // Every failure of the session so far, in order.
   std::vector<WorkerFailure> failures() const;

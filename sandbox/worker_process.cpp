@@ -94,7 +94,7 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   slots_ = std::clamp<uint32_t>(launch.slots, 1, kMaxSlots);
   sequence_.assign(slots_, 0);
   const size_t header = channelBytes(slots_, 0);
-  blockSize_ = channelBytes(slots_, launch.snapshot.size() + launch.readableFolders.size());
+  blockSize_ = channelBytes(slots_, launch.snapshot.size() + launch.readableFolders.size() + launch.resultCapacity);
   int fd = shm_open(blockName_.c_str(), O_CREAT | O_EXCL | O_RDWR | O_CLOEXEC, 0600);
   if (fd < 0 || ftruncate(fd, off_t(blockSize_)) != 0) {
     failure.detail = std::string("cannot create its channel in /dev/shm: ") + std::strerror(errno);
@@ -119,6 +119,8 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   c.protocol = kChannelProtocol;
   c.layout = kChannelLayout;
   c.callOnly = launch.callOnly ? 1 : 0;
+  c.geometryOnly = launch.callOnly && !launch.geometryInstance.empty() ? 1 : 0;
+  copyText(c.geometryInstance, launch.geometryInstance, sizeof c.geometryInstance);
   c.loadImageModule = launch.loadImageModule ? 1 : 0;
   copyText(c.arenaName, launch.arenaName, sizeof c.arenaName);
   c.arenaRoot = launch.arenaRoot;
@@ -134,6 +136,8 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   c.readableOffset = header + launch.snapshot.size();
   c.readableSize = launch.readableFolders.size();
   std::memcpy(bytes + c.readableOffset, launch.readableFolders.data(), launch.readableFolders.size());
+  c.resultOffset = resultOffset_ = c.readableOffset + launch.readableFolders.size();
+  c.resultCapacity = resultCapacity_ = launch.resultCapacity;
   c.quarantineCount = uint32_t(std::min<size_t>(launch.quarantined.size(), kMaxQuarantined));
   for (uint32_t i = 0; i < c.quarantineCount; ++i) copyText(c.quarantined[i], launch.quarantined[i], sizeof c.quarantined[i]);
   c.violation.store(-1);
@@ -295,6 +299,16 @@ WorkerProcess::JobResult WorkerProcess::shade(uint32_t slot, int count, const fl
 
 render::RenderStatistics WorkerProcess::counters() const {
   return channel_ ? channel_->counters : render::RenderStatistics{};
+}
+
+bool WorkerProcess::result(std::string& text) const {
+  text.clear();
+  if (!channel_) return false;
+  // The worker may have scribbled over the header: the host's own record of the area counts.
+  const uint64_t size = channel_->resultSize.load(std::memory_order_acquire);
+  if (size > resultCapacity_) return false;
+  text.assign(static_cast<const char*>(block_) + resultOffset_, size);
+  return true;
 }
 
 int WorkerProcess::failedSlot() const {

@@ -34,6 +34,8 @@ struct WorkerLaunch {
   std::chrono::milliseconds setupTimeout{60000};
   uint32_t slots = 1;     // shading threads
   bool callOnly = false;  // a worker for one `call` statement (at the end of the snapshot)
+  std::string geometryInstance;  // with callOnly: run this instance's geometry shader instead
+  size_t resultCapacity = 0;     // bytes it may write of what that shader made
   bool loadImageModule = false;  // the scene has image textures
 };
 
@@ -63,6 +65,9 @@ class WorkerProcess {
   void stop(Messages& messages);
   // The worker's shading counts as it last published them.
   render::RenderStatistics counters() const;
+  // What a geometry worker wrote into its result area (.mi text, unchecked); false when the
+  // size it claims does not fit the area.
+  bool result(std::string& text) const;
   bool dead() const { return dead_.load(std::memory_order_acquire); }
 
  private:
@@ -90,6 +95,7 @@ class WorkerProcess {
   size_t blockSize_ = 0;
   WorkerChannel* channel_ = nullptr;
   uint32_t slots_ = 0;
+  uint64_t resultOffset_ = 0, resultCapacity_ = 0;  // the geometry result area, as the host laid it out
   std::vector<uint32_t> sequence_;     // per slot: the last job's number
   std::vector<Breadcrumb> knownCode_;  // copied when the worker was ready: what it may run
 };

@@ -1,14 +1,16 @@
 // Geometry shaders and the translator API: the mib_geo_* primitives seen from above under a
 // sun straight down on a white Lambert material, so that a pixel shows the z of the normal
 // where the shape covers it and nothing elsewhere, against each shape's closed form; the
-// instance shaders; a shader running again only after its instance changed; and misuse of
-// the API reported, never a crash.
+// instance shaders; a shader running again only after its instance changed; misuse of the
+// API reported, never a crash; and shaders of sandboxed libraries run in a worker, whose
+// crash is reported and whose answer is checked before the scene takes it.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
 
 #include "render/renderer.h"
+#include "sandbox/worker_pool.h"
 #include "test_support.h"
 
 namespace sandray::test {
@@ -16,19 +18,32 @@ namespace {
 
 constexpr int kSize = 64;
 
+enum class Shading { InProcess, Sandboxed };
+
 struct TopView {
-  SceneRun run{[] {
+  SceneRun run;
+  render::Renderer renderer{run.session->shaders()};
+  sandbox::WorkerPool workers{run.session->shaders(), run.session->libraries(), sandbox::SandboxSettings{}};
+  double aperture;
+
+  static SessionOptions options(Shading shading) {
     SessionOptions o;
     o.libraryPaths = {SANDRAY_BASE_SHADER_DIR, SANDRAY_TEST_SHADER_DIR};
     o.includePaths = {SANDRAY_BASE_SHADER_SOURCE, SANDRAY_TEST_SHADER_SOURCE};
+    if (shading == Shading::Sandboxed) o.trust.mode = plugins::SandboxMode::All;
     return o;
-  }()};
-  render::Renderer renderer{run.session->shaders()};
-  double aperture;
+  }
 
   // `instances` defines instances "g..." (with material "white"); all of them are rendered.
-  TopView(const std::string& instances, const std::string& members, double aperture = 3) : aperture(aperture) {
+  // Sandboxed: every library runs in workers, geometry shaders too.
+  TopView(const std::string& instances, const std::string& members, double aperture = 3,
+          Shading shading = Shading::InProcess, SandboxedCallHandler* handler = nullptr)
+      : run(options(shading)), aperture(aperture) {
     run.session->builder().setRenderHandler(&renderer);
+    if (shading == Shading::Sandboxed) {
+      renderer.setSandbox(&workers);
+      run.session->builder().setSandboxedCallHandler(handler ? handler : &workers);
+    }
     run.text("link \"base.so\"\n$include \"base.mi\"\nlink \"test_shaders.so\"\n$include \"test_shaders.mi\"\n"
              "options \"opt\" samples 0 0 end options\n"
              "camera \"cam\" focal infinity aperture " + std::to_string(aperture) + " aspect 1 resolution " +
@@ -237,6 +252,86 @@ TEST(GeometryShaders, MisusedApiIsReportedNotFatal) {
   bool refused = false;
   for (const std::string& w : v.run.warnings()) refused = refused || w.find("works only inside a geometry shader") != std::string::npos;
   EXPECT_TRUE(refused);
+}
+
+TEST(GeometryShaders, SandboxedOnesRunInAWorkerAndGiveTheSameImage) {
+  const std::string scene = "instance \"g\" geometry \"mib_geo_torus\" () material \"white\" end instance\n"
+                            "instance \"h\" geometry \"mib_geo_cone\" () material \"white\"\n"
+                            "  transform 2 0 0 0 0 2 0 0 0 0 2 0 -0.4 0.5 0 1 end instance\n";
+  TopView here(scene, "\"g\" \"h\"");
+  TopView worker(scene, "\"g\" \"h\"", 3, Shading::Sandboxed);
+  ASSERT_TRUE(worker.run.errors().empty()) << worker.run.errors().front();
+  EXPECT_TRUE(worker.workers.failures().empty());
+  EXPECT_TRUE(worker.renderer.statistics().sandboxed);
+  for (const char* instance : {"g", "h"}) {
+    const db::GeometryResult* a = here.run.db().geometryResult(here.run.db().find(instance)->tag);
+    const db::GeometryResult* b = worker.run.db().geometryResult(worker.run.db().find(instance)->tag);
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(a->names, b->names);
+    EXPECT_NE(b->group, db::Tag{});
+  }
+  EXPECT_EQ(here.renderer.image().pixels, worker.renderer.image().pixels);
+}
+
+TEST(GeometryShaders, ASandboxedOneThatCrashesFailsTheRenderWithAReportAndLeavesNothingBehind) {
+  TopView v("instance \"g\" geometry \"t_geo_crash\" () material \"white\" end instance\n", "\"g\"", 3,
+            Shading::Sandboxed);
+  std::string all;
+  for (const std::string& e : v.run.errors()) all += e + "\n";
+  EXPECT_NE(all.find("instance \"g\": its geometry shader failed in the sandbox worker"), std::string::npos) << all;
+  EXPECT_NE(all.find("t_geo_crash"), std::string::npos) << all;
+  EXPECT_NE(all.find("SIGSEGV"), std::string::npos) << all;
+  ASSERT_EQ(v.workers.failures().size(), 1u);
+  EXPECT_EQ(v.run.db().find("g::geometry::half"), nullptr);
+}
+
+// Stands in for a compromised worker: sends back what it is given.
+class ScriptedWorker final : public SandboxedCallHandler {
+ public:
+  explicit ScriptedWorker(std::string answer) : answer_(std::move(answer)) {}
+  bool runCall(const db::Database&, const std::string&, const SourceLocation&, Messages&) override { return true; }
+  bool runGeometry(const db::Database&, const std::string&, const SourceLocation&, Messages&,
+                   std::string& elements) override {
+    elements = answer_;
+    return true;
+  }
+
+ private:
+  std::string answer_;
+};
+
+TEST(GeometryShaders, WhatAWorkerSendsBackIsCheckedBeforeTheSceneTakesIt) {
+  const std::string triangle = "    group\n        0 0 0 1 0 0 0 1 0\n        v 0 v 1 v 2\n        p 0 1 2\n    end group\n";
+  struct Answer {
+    std::string text, complaint;
+  } answers[] = {
+      {"object \"elsewhere\"\n" + triangle + "end object\n", "sent back \"elsewhere\", which is not an object"},
+      {"light \"g::geometry::lamp\" \"mib_light_point\" () end light\n", "\"g::geometry::lamp\", which is not"},
+      {"object \"white\"\n" + triangle + "end object\n", "sent back \"white\""},
+      {"link \"evil.so\"\n", "sent back statements other than elements"},
+      {"object \"g::geometry::o\"\n    group 1 2\n", "sent back text that does not parse"},
+  };
+  for (const Answer& a : answers) {
+    ScriptedWorker worker(a.text);
+    TopView v("instance \"g\" geometry \"t_geo_nothing\" () material \"white\" end instance\n", "\"g\"", 3,
+              Shading::Sandboxed, &worker);
+    std::string all;
+    for (const std::string& e : v.run.errors()) all += e + "\n";
+    EXPECT_NE(all.find(a.complaint), std::string::npos) << a.text << "\n" << all;
+    EXPECT_NE(all.find("nothing it made is used"), std::string::npos) << all;
+    EXPECT_EQ(v.run.db().find("elsewhere"), nullptr);
+  }
+  // A proper answer is taken, result group and all.
+  ScriptedWorker honest("object \"g::geometry::tri\"\n" + triangle +
+                        "end object\ninstance \"g::geometry::tri_i\" \"g::geometry::tri\" end instance\n"
+                        "instgroup \"g::geometry::result\" \"g::geometry::tri_i\" end instgroup\n");
+  TopView v("instance \"g\" geometry \"t_geo_nothing\" () material \"white\" end instance\n", "\"g\"", 3,
+            Shading::Sandboxed, &honest);
+  ASSERT_TRUE(v.run.errors().empty()) << v.run.errors().front();
+  const db::GeometryResult* made = v.run.db().geometryResult(v.run.db().find("g")->tag);
+  ASSERT_NE(made, nullptr);
+  EXPECT_EQ(made->names.size(), 3u);
+  EXPECT_EQ(made->group, v.run.db().find("g::geometry::result")->tag);
 }
 
 }  // namespace

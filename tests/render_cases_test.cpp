@@ -58,7 +58,10 @@ std::vector<float> renderCase(const fs::path& scene, const std::string& output, 
   SceneRun run(options);
   render::Renderer renderer(run.session->shaders());
   sandbox::WorkerPool workers(run.session->shaders(), run.session->libraries(), sandbox::SandboxSettings{});
-  if (sandboxed) renderer.setSandbox(&workers);
+  if (sandboxed) {
+    renderer.setSandbox(&workers);
+    run.session->builder().setSandboxedCallHandler(&workers);  // geometry shaders and `call` statements
+  }
   render::RenderOverrides overrides;
   overrides.outputPath = output;
   renderer.setOverrides(overrides);

@@ -234,7 +234,7 @@ void SceneBuilder::render(const std::string& root, const std::string& cameraInst
   if (!checkRenderArguments(root, cameraInstance, options, at, r, c, o)) return;
   if (renderer_) {
     if (!runGeometryShaders(db_, shaders_, *r, static_cast<miCamera*>(shaders_.views().camera(c->tag)),
-                            static_cast<miOptions*>(shaders_.views().options(o->tag)), messages_))
+                            static_cast<miOptions*>(shaders_.views().options(o->tag)), sandboxedCalls_, messages_))
       return;
     renderer_->render(db_, *r, *c, *o, at, messages_);
     return;

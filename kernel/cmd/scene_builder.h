@@ -38,6 +38,11 @@ class SandboxedCallHandler {
   // `statement` is the call as canonical .mi text; false after reporting a failure.
   virtual bool runCall(const db::Database& db, const std::string& statement, const SourceLocation& at,
                        Messages& messages) = 0;
+  // The geometry shader of instance `instance`, in a sandboxed library: a worker reads the
+  // scene as it is now, runs it, and sends back what it made as .mi text (`elements`), which
+  // the caller checks. False after reporting a failure.
+  virtual bool runGeometry(const db::Database& db, const std::string& instance, const SourceLocation& at,
+                           Messages& messages, std::string& elements) = 0;
 };
 
 class SceneBuilder final : public mi::Target {

@@ -54,6 +54,20 @@ DLLEXPORT miBoolean t_geo_nothing(miTag* result, miState* state, void* p) {
     return miTRUE;
 }
 
+DLLEXPORT int t_geo_crash_version(void) { return 1; }
+
+/* Makes half an object, then dies of a segmentation fault: in a sandbox worker the render
+ * must report it, and nothing half-made may reach the scene. */
+DLLEXPORT miBoolean t_geo_crash(miTag* result, miState* state, void* p) {
+    volatile int* volatile nowhere = (volatile int*)(size_t)16;
+    (void)result;
+    (void)state;
+    (void)p;
+    mi_api_object_begin(mi_mem_strdup("half"));
+    *nowhere = 1;
+    return miTRUE;
+}
+
 DLLEXPORT int t_geo_outside_version(void) { return 1; }
 
 /* Called as a `call` statement (not a geometry shader): the API refuses. */
