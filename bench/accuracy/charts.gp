@@ -70,22 +70,26 @@ unset multiplot
 set output dir.'/scaling.png'
 set terminal pngcairo size 1200,420 font 'DejaVu Sans,10' noenhanced
 set format x '1e%T'
-set multiplot layout 1,3 title 'Scaling: reading, preparing (BVH builds included) and rendering, 320 x 180'
+set multiplot layout 1,3 title 'Scaling: reading, preparing (BVH builds included) and rendering (320 x 180; the last panel 640 x 360)'
 set logscale xy
 set key top left
 set ylabel 'seconds'
 set xlabel 'triangles'
+set xrange [500:2e7]
 plot dir.'/scaling.csv' using 2:(keep(4, 'triangles')) title 'read', '' using 2:(keep(5, 'triangles')) title 'prepare', \
      '' using 2:(keep(6, 'triangles')) title 'render'
 set xlabel 'instances of one 200-triangle object'
+set xrange [0.5:2e5]
 plot dir.'/scaling.csv' using 2:(keep(4, 'instances')) title 'read', '' using 2:(keep(5, 'instances')) title 'prepare', \
      '' using 2:(keep(6, 'instances')) title 'render'
 set xlabel 'unused declarations, materials, objects (+1)'
-plot dir.'/scaling.csv' using ($2 + 1):(keep(4, 'unused declarations')) title 'read', \
-     '' using ($2 + 1):(keep(5, 'unused declarations')) title 'prepare', \
-     '' using ($2 + 1):(keep(6, 'unused declarations')) title 'render'
+set xrange [0.5:2e4]
+plot dir.'/scaling.csv' using ($2 + 1):(keep(4, 'unused declarations (640 x 360)')) title 'read', \
+     '' using ($2 + 1):(keep(5, 'unused declarations (640 x 360)')) title 'prepare', \
+     '' using ($2 + 1):(keep(6, 'unused declarations (640 x 360)')) title 'render'
 unset multiplot
 set format x
+set autoscale x
 
 # Stability: acne far from the origin, and the thin line adaptive sampling misses.
 set terminal pngcairo size 900,480 font 'DejaVu Sans,11' noenhanced

@@ -164,7 +164,7 @@ std::string instancesScene(int count) {
 std::string unusedDeclarationsScene(int count) {
   std::string s = kLinkBoth;
   s += "options \"opt\" samples 0 0 end options\n";
-  s += cameraLookingDown(0, 0, 6, 320, 180, 1.6);
+  s += cameraLookingDown(0, 0, 6, 640, 360, 1.6);
   s += "light \"sun\" \"mib_light_infinite\" (\"color\" 1 1 1) direction -0.3 -0.2 -1 end light\n"
        "instance \"sun_i\" \"sun\" end instance\n"
        "material \"m\" \"mib_illum_lambert\" (\"diffuse\" 0.8 0.8 0.8, \"lights\" [\"sun_i\"]) end material\n";

@@ -38,7 +38,7 @@ std::string lambertGridScene(int cells, int width, int height);
 // `count` instances of one 200-triangle grid in a square array, 320 x 180 pixels.
 std::string instancesScene(int count);
 
-// A 20,000-triangle scene plus `count` declared shaders, materials using them and objects
+// A 20,000-triangle scene (640 x 360) plus `count` declared shaders, materials using them and objects
 // that nothing renders: what a scene does not reach must cost next to nothing.
 std::string unusedDeclarationsScene(int count);
 

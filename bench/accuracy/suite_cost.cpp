@@ -92,7 +92,7 @@ void scaling(BenchContext& bench) {
   for (int count : {0, 10, 100, 1000, 10000}) {
     const std::string name = format("unused_%d", count);
     Measured m = bench.render(bench.writeScene(name, unusedDeclarationsScene(count)), name, {});
-    row("unused declarations", count, "20000", m);
+    row("unused declarations (640 x 360)", count, "20000", m);
     const double work = m.compileSeconds + m.renderSeconds;
     if (count == 0) base = work;
     most = work;

@@ -97,7 +97,7 @@ void areaLightNoise(BenchContext& bench) {
       "\"c3\" -0.5 1.3 3)";
   Measured exact = bench.render(bench.variant("area_light.mi", lambert, closedForm), "area_closed_form", {}, 1);
   std::vector<std::string> rows;
-  bench.summary("### Area-light noise (`bench/scenes/area_light.mi`, 160 x 120, one eye ray per pixel; "
+  bench.summary("### Area-light noise (`bench/scenes/area_light.mi`, 320 x 240, one eye ray per pixel; "
                 "error against Lambert's closed form)\n");
   bench.summary("| light samples | render s | RMSE | max error | RMSE x sqrt(N) |\n| ---: | ---: | ---: | ---: | ---: |");
   double firstRmse = 0, sxy = 0, sx = 0, sy = 0, sxx = 0;
@@ -126,7 +126,7 @@ void pixelFilters(BenchContext& bench) {
   const std::string scene = bench.scene("edge.mi");
   Measured reference = bench.render(scene, "edge_reference", {"-samples", "4", "4", "-filter", "box", "1", "1"}, 1);
   std::vector<std::string> rows;
-  bench.summary("### Pixel filters (`bench/scenes/edge.mi`, 128 x 96, mental ray's default widths; error against the "
+  bench.summary("### Pixel filters (`bench/scenes/edge.mi`, 256 x 192, mental ray's default widths; error against the "
                 "pixel-area average of 256 samples per pixel; edge width and ringing at 16 samples per pixel)\n");
   bench.summary("| filter | 10%-90% edge width (pixels) | overshoot | undershoot | render s at 16 spp | RMSE at 16 spp |\n"
                 "| --- | ---: | ---: | ---: | ---: | ---: |");
@@ -151,7 +151,7 @@ void traceDepth(BenchContext& bench) {
   const std::string scene = bench.scene("trace_depth.mi");
   Measured reference = bench.render(scene, "depth_reference", {"-trace_depth", "16", "16", "16"}, 1);
   std::vector<std::string> rows;
-  bench.summary("### Trace depth (`bench/scenes/trace_depth.mi`, 160 x 120; error against depth 16)\n");
+  bench.summary("### Trace depth (`bench/scenes/trace_depth.mi`, 320 x 240; error against depth 16)\n");
   bench.summary("| depth | render s | RMSE | max error |\n| ---: | ---: | ---: | ---: |");
   for (int depth = 1; depth <= 8; ++depth) {
     const std::string d = std::to_string(depth);
