@@ -20,7 +20,7 @@ namespace sandray::sandbox {
 
 constexpr uint32_t kChannelMagic = 0x4b575253;  // "SRWK"
 constexpr uint32_t kChannelProtocol = 1;
-constexpr int kMaxJobSamples = 4096;
+constexpr int kMaxJobSamples = 8192;  // render::kUniformBatchSamples fit one job
 constexpr int kMaxBreadcrumbs = 1024;
 constexpr int kMaxQuarantined = 64;
 constexpr int kMaxSlots = 256;  // render threads
@@ -82,8 +82,10 @@ struct WorkerChannel {
 struct JobSlot {
   std::atomic<uint32_t> request;   // futex word
   std::atomic<uint32_t> response;  // futex word
-  std::atomic<uint64_t> running;   // the key of the breadcrumb of the code its thread runs now; 0: none
-  int32_t jobCount;
+  // The key of the breadcrumb of the code its thread runs now; 0: none. Stored around every
+  // shader call: on a cache line of its own, away from the words the host spins on.
+  alignas(64) std::atomic<uint64_t> running;
+  alignas(64) int32_t jobCount;
   float xy[2 * kMaxJobSamples];
   float values[kSampleFloats * kMaxJobSamples];
   uint8_t answered[kMaxJobSamples];

@@ -16,6 +16,7 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "cmd/geometry_shaders.h"
 #include "cmd/session.h"
@@ -165,7 +166,17 @@ void serveSlot(WorkerChannel& channel, uint32_t slot, render::Renderer& renderer
     if (channel.stop.load(std::memory_order_acquire)) return;
     uint32_t request = job.request.load(std::memory_order_acquire);
     int count = std::clamp(job.jobCount, 0, kMaxJobSamples);
-    renderer.shadeSamples(count, job.xy, job.values, job.answered);
+    // Shaded in this thread's own memory, then copied out at once: stores into the slot's
+    // lines, which the host read last, would each wait for the line to come back from its
+    // core, and shading would stall behind them (measured: a quarter of the render phase).
+    thread_local std::vector<float> xy, values;
+    thread_local std::vector<uint8_t> answered;
+    xy.assign(job.xy, job.xy + 2 * count);
+    values.resize(size_t(kSampleFloats) * count);
+    answered.resize(size_t(count));
+    renderer.shadeSamples(count, xy.data(), values.data(), answered.data());
+    std::memcpy(job.values, values.data(), values.size() * sizeof(float));
+    std::memcpy(job.answered, answered.data(), answered.size());
     {
       std::lock_guard<std::mutex> hold(publishing);
       channel.counters = renderer.shadingStatistics();

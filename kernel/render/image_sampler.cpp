@@ -15,6 +15,9 @@ namespace {
 // A point's state: not yet known, traced, or interpolated by a cell of size 2^(s - kInterpolated).
 constexpr uint8_t kEmpty = 0, kTraced = 1, kInterpolated = 2;
 
+// Samples handed to the source at once by uniform sampling: whole rows up to about this many.
+constexpr int kUniformBatchSamples = 8192;
+
 int log2Of(int power) {
   int l = 0;
   while ((1 << l) < power) ++l;
@@ -75,21 +78,34 @@ class AdaptiveSampler {
     filterTaps(settings_.filter.height, tapsY_, firstTapY_);
     // A band is worked on at once: enough cell rows for the threads, few enough to keep
     // memory to a strip of the image. Even, so both halves of a band are the same size.
-    int band = std::max(8, (64 + cell_ - 1) / cell_);
+    // Uniform sampling hands out several rows a task: a taller band keeps as many tasks.
+    int band = cell_ == 1 ? 128 : std::max(8, (64 + cell_ - 1) / cell_);
     band += band & 1;
     int pixelRows = settings_.y1 - settings_.y0, nextPixelRow = 0;
     for (int cy0 = 0; cy0 < cellsY_; cy0 += band) {
       int cy1 = std::min(cellsY_, cy0 + band);
       lattice_.extendTo(cy1 * cell_);
-      for (int parity = 0; parity < 2; ++parity) {
-        int rows = (cy1 - cy0 - parity + 1) / 2;
-        tbb::parallel_for(0, rows, [&](int r) {
-          int cy = cy0 + parity + 2 * r;
+      if (cell_ == 1) {
+        // Uniform sampling refines nothing, so rows share nothing: several go to the source
+        // together (a sandbox worker gets one job for them, not one each).
+        const int perBatch = std::max(1, kUniformBatchSamples / std::max(1, windowX_));
+        tbb::parallel_for(0, (cy1 - cy0 + perBatch - 1) / perBatch, [&](int g) {
           uint64_t taken = 0;
-          sampleRow(cy, taken);
+          sampleUniformRows(cy0 + g * perBatch, std::min(cy1, cy0 + (g + 1) * perBatch), taken);
           samples_ += taken;
           source_.batchDone();
         });
+      } else {
+        for (int parity = 0; parity < 2; ++parity) {
+          int rows = (cy1 - cy0 - parity + 1) / 2;
+          tbb::parallel_for(0, rows, [&](int r) {
+            int cy = cy0 + parity + 2 * r;
+            uint64_t taken = 0;
+            sampleRow(cy, taken);
+            samples_ += taken;
+            source_.batchDone();
+          });
+        }
       }
       // Points on the band's lower edge may still be refined by the next band.
       int finalRow = cy1 == cellsY_ ? cy1 * cell_ : cy1 * cell_ - 1;
@@ -157,20 +173,23 @@ class AdaptiveSampler {
     taken += uint64_t(count);
   }
 
-  // One row of `min` cells: their corners traced together, then each cell refined.
+  // Rows [cy0, cy1) of cells of one lattice step, which cannot be split (`samples n n`):
+  // their far corners belong to the next cells, and the window's last points are the near
+  // corners of the last cells, so each cell traces one point. All of them together.
+  void sampleUniformRows(int cy0, int cy1, uint64_t& taken) {
+    thread_local std::vector<int> batch;
+    batch.clear();
+    for (int j = cy0; j < std::min(cy1, windowY_); ++j)
+      for (int i = 0; i < windowX_; ++i) batch.insert(batch.end(), {i, j});
+    if (!batch.empty()) trace(batch.data(), batch.size() / 2, taken);
+  }
+
+  // One row of `min` cells (of more than one lattice step): their corners traced together,
+  // then each cell refined.
   void sampleRow(int cy, uint64_t& taken) {
     thread_local std::vector<int> batch;
     batch.clear();
     int j0 = cy * cell_;
-    if (cell_ == 1) {
-      // Cells of one lattice step that cannot be split (`samples n n`): their far corners
-      // belong to the next cells, and the window's last points are the near corners of the
-      // last cells, so each cell traces one point.
-      if (j0 >= windowY_) return;
-      for (int i = 0; i < windowX_; ++i) batch.insert(batch.end(), {i, j0});
-      trace(batch.data(), batch.size() / 2, taken);
-      return;
-    }
     for (int cx = 0; cx <= cellsX_; ++cx) batch.insert(batch.end(), {cx * cell_, j0, cx * cell_, j0 + cell_});
     trace(batch.data(), batch.size() / 2, taken);
     refineRow(j0, taken);
