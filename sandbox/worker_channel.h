@@ -20,7 +20,7 @@ namespace sandray::sandbox {
 
 constexpr uint32_t kChannelMagic = 0x4b575253;  // "SRWK"
 constexpr uint32_t kChannelProtocol = 1;
-constexpr int kMaxJobSamples = 8192;  // render::kUniformBatchSamples fit one job
+constexpr int kMaxJobSamples = 8192;
 constexpr int kMaxBreadcrumbs = 1024;
 constexpr int kMaxQuarantined = 64;
 constexpr int kMaxSlots = 256;  // render threads

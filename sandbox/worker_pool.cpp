@@ -58,6 +58,9 @@ class PooledShading final : public render::SandboxedShading {
     }
   }
 
+  // Each job costs a hand-over (two wake-ups): as many samples a job as a slot holds.
+  int preferredBatch() const override { return kMaxJobSamples; }
+
   bool finish(render::RenderStatistics& stats, Messages& messages) override {
     std::lock_guard<std::mutex> hold(lifecycle_);
     render::RenderStatistics total = retired_;

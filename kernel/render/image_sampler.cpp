@@ -15,9 +15,6 @@ namespace {
 // A point's state: not yet known, traced, or interpolated by a cell of size 2^(s - kInterpolated).
 constexpr uint8_t kEmpty = 0, kTraced = 1, kInterpolated = 2;
 
-// Samples handed to the source at once by uniform sampling: whole rows up to about this many.
-constexpr int kUniformBatchSamples = 8192;
-
 int log2Of(int power) {
   int l = 0;
   while ((1 << l) < power) ++l;
@@ -78,17 +75,21 @@ class AdaptiveSampler {
     filterTaps(settings_.filter.height, tapsY_, firstTapY_);
     // A band is worked on at once: enough cell rows for the threads, few enough to keep
     // memory to a strip of the image. Even, so both halves of a band are the same size.
-    // Uniform sampling hands out several rows a task: a taller band keeps as many tasks.
-    int band = cell_ == 1 ? 128 : std::max(8, (64 + cell_ - 1) / cell_);
+    // Uniform sampling for a source that wants big batches hands out several rows a task:
+    // a taller band keeps as many tasks.
+    const int preferred = source_.preferredBatch();
+    int band = cell_ == 1 && preferred > 0 ? 128 : std::max(8, (64 + cell_ - 1) / cell_);
     band += band & 1;
     int pixelRows = settings_.y1 - settings_.y0, nextPixelRow = 0;
     for (int cy0 = 0; cy0 < cellsY_; cy0 += band) {
       int cy1 = std::min(cellsY_, cy0 + band);
       lattice_.extendTo(cy1 * cell_);
       if (cell_ == 1) {
-        // Uniform sampling refines nothing, so rows share nothing: several go to the source
-        // together (a sandbox worker gets one job for them, not one each).
-        const int perBatch = std::max(1, kUniformBatchSamples / std::max(1, windowX_));
+        // Uniform sampling refines nothing, so rows share nothing: a source that wants big
+        // batches gets several rows at once (a sandbox worker: one job for them, not one
+        // each), but no more than leave sixteen tasks a band for the threads to balance.
+        // In-process a row a task balances best (measured).
+        const int perBatch = preferred > 0 ? std::clamp(preferred / std::max(1, windowX_), 1, band / 16) : 1;
         tbb::parallel_for(0, (cy1 - cy0 + perBatch - 1) / perBatch, [&](int g) {
           uint64_t taken = 0;
           sampleUniformRows(cy0 + g * perBatch, std::min(cy1, cy0 + (g + 1) * perBatch), taken);

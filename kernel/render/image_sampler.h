@@ -47,6 +47,9 @@ class SampleSource {
   // `answered` 1 or 0 each. The default calls sample() for each; a source may trace them
   // together.
   virtual void sampleMany(int count, const float* xy, float* values, uint8_t* answered);
+  // About how many positions one sampleMany call should bring, for sources with a cost per
+  // call (a sandbox worker's hand-over); 0: a row of cells at a time.
+  virtual int preferredBatch() const { return 0; }
   // Called on a render thread after each row of cells it sampled.
   virtual void batchDone() {}
 };
