@@ -2,6 +2,7 @@
 // how many samples it takes, and what the pixels come out as.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <functional>
@@ -187,6 +188,29 @@ TEST(ImageSampler, ImagesDoNotDependOnTheThreads) {
   FunctionSource a(edge), b(edge);
   EXPECT_EQ(render(s, a, 1), render(s, b, 2));
   EXPECT_EQ(a.count.load(), b.count.load());
+}
+
+// A source with a cost per call: it asks for batches of 300 positions and counts the calls.
+class BatchingSource : public FunctionSource {
+ public:
+  using FunctionSource::FunctionSource;
+  int preferredBatch() const override { return 300; }
+  void sampleMany(int count, const float* xy, float* values, uint8_t* answered) override {
+    ++calls;
+    largest = std::max<int>(largest, count);
+    FunctionSource::sampleMany(count, xy, values, answered);
+  }
+  std::atomic<int> calls{0}, largest{0};
+};
+
+TEST(ImageSampler, UniformSamplingBatchesRowsForASourceThatAsksAndGivesTheSameImage) {
+  FunctionSource rows(edge);
+  BatchingSource batches(edge);
+  // 32 x 32 pixels at level 1: 64 lattice points a row, so 4 rows (256 points) a call.
+  EXPECT_EQ(render(settings(1, 1), rows), render(settings(1, 1), batches));
+  EXPECT_EQ(batches.largest.load(), 256);
+  EXPECT_EQ(batches.calls.load(), 64 / 4);
+  EXPECT_EQ(batches.count.load(), rows.count.load());
 }
 
 TEST(ImageSampler, OnlyTheWindowIsRendered) {
