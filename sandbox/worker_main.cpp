@@ -168,7 +168,8 @@ void serveSlot(WorkerChannel& channel, uint32_t slot, render::Renderer& renderer
     int count = std::clamp(job.jobCount, 0, kMaxJobSamples);
     // Shaded in this thread's own memory, then copied out at once: stores into the slot's
     // lines, which the host read last, would each wait for the line to come back from its
-    // core, and shading would stall behind them (measured: a quarter of the render phase).
+    // core, and shading would stall behind them (measured: one thread's render of the
+    // benchmark scene 0.72 s before, 0.63 s after, 0.56 s in-process).
     thread_local std::vector<float> xy, values;
     thread_local std::vector<uint8_t> answered;
     xy.assign(job.xy, job.xy + 2 * count);

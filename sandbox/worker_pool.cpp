@@ -230,14 +230,20 @@ void WorkerPool::describeScene(const db::Database& db, const std::map<db::Tag, s
   launch.quarantined = quarantined();
 }
 
-bool WorkerPool::runCall(const db::Database& db, const std::string& statement, const SourceLocation& at,
-                         Messages& messages) {
+WorkerLaunch WorkerPool::oneOffLaunch(const db::Database& db, int verbosity) const {
   WorkerLaunch launch;
-  describeScene(db, {}, messages.level(), launch);
-  launch.snapshot += statement;
+  describeScene(db, {}, verbosity, launch);
   launch.callOnly = true;
+  // Its whole work happens while it starts: setting up plus one job's deadline.
   const double seconds = settings_.jobTimeoutSeconds > 0 ? settings_.jobTimeoutSeconds : 20;
   launch.setupTimeout = std::chrono::milliseconds(int64_t(1000 * (60 + seconds)));
+  return launch;
+}
+
+bool WorkerPool::runCall(const db::Database& db, const std::string& statement, const SourceLocation& at,
+                         Messages& messages) {
+  WorkerLaunch launch = oneOffLaunch(db, messages.level());
+  launch.snapshot += statement;
   WorkerProcess worker;
   WorkerFailure failure;
   if (worker.start(launch, messages, failure)) {
@@ -251,13 +257,9 @@ bool WorkerPool::runCall(const db::Database& db, const std::string& statement, c
 
 bool WorkerPool::runGeometry(const db::Database& db, const std::string& instance, const SourceLocation& at,
                              Messages& messages, std::string& elements) {
-  WorkerLaunch launch;
-  describeScene(db, {}, messages.level(), launch);
-  launch.callOnly = true;
+  WorkerLaunch launch = oneOffLaunch(db, messages.level());
   launch.geometryInstance = instance;
   launch.resultCapacity = kGeometryResultBytes;  // a sparse file: pages cost only once written
-  const double seconds = settings_.jobTimeoutSeconds > 0 ? settings_.jobTimeoutSeconds : 20;
-  launch.setupTimeout = std::chrono::milliseconds(int64_t(1000 * (60 + seconds)));
   WorkerProcess worker;
   WorkerFailure failure;
   if (worker.start(launch, messages, failure)) {

@@ -56,6 +56,8 @@ class WorkerPool final : public render::SandboxEngine, public SandboxedCallHandl
   // What every worker of this session reads, apart from the render's own settings.
   void describeScene(const db::Database& db, const std::map<db::Tag, std::string>& textureFiles, int verbosity,
                      WorkerLaunch& launch) const;
+  // A worker for one `call` statement or geometry shader, which it runs while it starts.
+  WorkerLaunch oneOffLaunch(const db::Database& db, int verbosity) const;
   mutable std::mutex lock_;
   std::vector<WorkerFailure> failures_;
   std::map<std::string, int> failuresOf_;  // by shader

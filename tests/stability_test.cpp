@@ -43,31 +43,15 @@ class Stability : public ::testing::Test {
   SandrayCommand sandray_;
 };
 
-double acneShare(const Image& image) {
-  size_t hit = countPixels(image, [](const float* p) { return p[3] > 0.5f; });
-  size_t acne = countPixels(image, [](const float* p) { return p[3] > 0.5f && p[0] < 1e-3f; });
-  return hit ? double(acne) / double(hit) : 1;
-}
-
-size_t nonFinitePixels(const Image& image) {
-  return countPixels(image, [](const float* p) { return !std::isfinite(p[0] + p[1] + p[2] + p[3]); });
-}
-
 TEST_F(Stability, AdaptiveSamplingStartedCoarserThanAThinLineMissesMostOfItAndAFinerStartFindsIt) {
   const std::string line = thinLineScene(0.2);
   Image reference, coarse, fine;
   ASSERT_TRUE(render("reference", line, {"-samples", "4", "4"}, &reference).ok());
   ASSERT_TRUE(render("coarse", line, {"-samples", "-2", "3", "-contrast", "0.05", "0.05", "0.05", "0.05"}, &coarse).ok());
   ASSERT_TRUE(render("fine", line, {"-samples", "1", "3", "-contrast", "0.05", "0.05", "0.05", "0.05"}, &fine).ok());
-  auto found = [&](const Image& image) {
-    size_t onLine = 0, seen = 0;
-    for (size_t i = 0; i < reference.pixels.size(); i += 4)
-      if (reference.pixels[i] > 0.02f) ++onLine, seen += image.pixels[i] > 0.01f ? 1 : 0;
-    return onLine ? double(seen) / double(onLine) : 0;
-  };
   EXPECT_GT(countPixels(reference, [](const float* p) { return p[0] > 0.02f; }), 60u);  // the line is there
-  EXPECT_LT(found(coarse), 0.5);  // the failure: refinement never sees what falls between its first samples
-  EXPECT_GT(found(fine), 0.85);   // the fix: a minimum level whose spacing is finer than the line's gaps
+  EXPECT_LT(shareFound(coarse, reference), 0.5);  // the failure: refinement never sees what falls between its first samples
+  EXPECT_GT(shareFound(fine, reference), 0.85);   // the fix: a minimum level whose spacing is finer than the line's gaps
 }
 
 TEST_F(Stability, TheRenderersOffsetGivesNoAcneUpToTenMillionUnitsFromTheOrigin) {
@@ -110,9 +94,7 @@ TEST_F(Stability, AClosedGlassBoxAtTraceDepth256TerminatesWithEveryPixelFiniteAn
   RunResult run = render("glass_box", glassBoxScene(256), {}, &image);
   ASSERT_TRUE(run.ok()) << run.log;
   EXPECT_EQ(nonFinitePixels(image), 0u);
-  float largest = 0;
-  for (size_t i = 0; i < image.pixels.size(); i += 4)
-    largest = std::max({largest, image.pixels[i], image.pixels[i + 1], image.pixels[i + 2]});
+  const float largest = largestColour(image);
   EXPECT_LE(largest, 1.0f + 1e-5f);  // nothing absorbed, nothing added: energy never grows
   EXPECT_GT(largest, 0.5f);          // and the floor is seen through the glass
 }

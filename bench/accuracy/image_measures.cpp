@@ -74,4 +74,29 @@ size_t countPixels(const Image& image, const std::function<bool(const float*)>& 
   return n;
 }
 
+size_t nonFinitePixels(const Image& image) {
+  return countPixels(image, [](const float* p) { return !std::isfinite(p[0] + p[1] + p[2] + p[3]); });
+}
+
+float largestColour(const Image& image) {
+  float largest = 0;
+  for (size_t i = 0; i + 2 < image.pixels.size(); i += size_t(image.channels))
+    largest = std::max({largest, image.pixels[i], image.pixels[i + 1], image.pixels[i + 2]});
+  return largest;
+}
+
+double acneShare(const Image& image) {
+  size_t covered = countPixels(image, [](const float* p) { return p[3] > 0.5f; });
+  size_t acne = countPixels(image, [](const float* p) { return p[3] > 0.5f && p[0] < 1e-3f; });
+  return covered ? double(acne) / double(covered) : 1;
+}
+
+double shareFound(const Image& image, const Image& reference) {
+  if (image.pixels.size() != reference.pixels.size() || image.channels != reference.channels) return 0;
+  size_t feature = 0, found = 0;
+  for (size_t i = 0; i < reference.pixels.size(); i += size_t(reference.channels))
+    if (reference.pixels[i] > 0.02f) ++feature, found += image.pixels[i] > 0.01f ? 1 : 0;
+  return feature ? double(found) / double(feature) : 0;
+}
+
 }  // namespace sandray::accuracy

@@ -39,4 +39,15 @@ EdgeMeasure measureEdge(const Image& image, int fromColumn = 0);
 // Pixels for which `test(rgba)` holds.
 size_t countPixels(const Image& image, const std::function<bool(const float*)>& test);
 
+// Pixels with a NaN or infinite channel.
+size_t nonFinitePixels(const Image& image);
+// The largest r, g or b of any pixel.
+float largestColour(const Image& image);
+// Of the covered pixels (alpha above 0.5), the share whose red is below 1e-3: acne on a scene
+// that nothing can shadow (generated_scenes.h's acneScene); 1 when nothing is covered.
+double acneShare(const Image& image);
+// Of the pixels where `reference`'s red exceeds 0.02, the share where `image`'s exceeds 0.01:
+// how much of a thin feature a render shows at all.
+double shareFound(const Image& image, const Image& reference);
+
 }  // namespace sandray::accuracy

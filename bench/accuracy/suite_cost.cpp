@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -17,7 +18,8 @@ struct Pair {
 Pair alternate(BenchContext& bench, const std::string& scene, const std::string& name) {
   std::vector<double> wall[2], render[2];
   Pair p;
-  for (int r = 0; r < bench.runs(); ++r)
+  // At least five: the sandboxed runs vary most on a shared machine.
+  for (int r = 0; r < std::max(5, bench.runs()); ++r)
     for (int s = 0; s < 2; ++s) {
       Measured m = bench.render(scene, name + (s ? "_sandboxed" : "_in_process"),
                                 {"-threads", "2", "-sandbox", s ? "all" : "off"}, 1);
@@ -39,7 +41,8 @@ std::string triangles(int cells) { return std::to_string(2 * cells * cells); }
 
 void sandboxCost(BenchContext& bench) {
   std::vector<std::string> rows;
-  bench.summary("### Sandbox cost (bench_shaders' Lambert grid, two threads; in-process against `-sandbox all`)\n");
+  bench.summary("### Sandbox cost (bench_shaders' Lambert grid, two threads; in-process against `-sandbox all`, "
+                "alternating, median of at least 5 runs)\n");
   bench.summary("A worker's job is one row of sample cells, so the job grows with the image width: the first four "
                 "rows vary the resolution at 100,352 triangles, the others the triangles at 640 x 360.\n");
   bench.summary("| pixels | triangles | in-process wall s | sandboxed wall s | wall ratio | in-process render s | "

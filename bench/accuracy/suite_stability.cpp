@@ -13,16 +13,6 @@ namespace sandray::accuracy {
 
 namespace {
 
-double acneFraction(const Image& image) {
-  size_t hit = countPixels(image, [](const float* p) { return p[3] > 0.5f; });
-  size_t acne = countPixels(image, [](const float* p) { return p[3] > 0.5f && p[0] < 1e-3f; });
-  return hit ? double(acne) / double(hit) : 0;
-}
-
-size_t nanPixels(const Image& image) {
-  return countPixels(image, [](const float* p) { return !std::isfinite(p[0] + p[1] + p[2] + p[3]); });
-}
-
 std::string firstError(const std::string& log) {
   std::smatch m;
   return std::regex_search(log, m, std::regex("error: ([^\n]*)")) ? m[1].str() : "(none)";
@@ -44,11 +34,7 @@ void stability(BenchContext& bench) {
   for (int minLevel : {-2, -1, 0, 1, 3}) {
     const std::string mn = std::to_string(minLevel);
     Measured m = bench.render(line, "thin_line_" + mn, {"-samples", mn, "3", "-contrast", "0.05", "0.05", "0.05", "0.05"});
-    const Image img = readImage(m.image);
-    size_t onLine = 0, found = 0;
-    for (size_t i = 0; i < ref.pixels.size(); i += 4)
-      if (ref.pixels[i] > 0.02f) ++onLine, found += img.pixels[i] > 0.01f ? 1 : 0;
-    const double share = onLine ? double(found) / double(onLine) : 0;
+    const double share = shareFound(readImage(m.image), ref);
     Difference d = difference(m.image, lineReference.image);
     rows.push_back(format("%d,%.4f,%.5f,%.6f", minLevel, share, m.renderSeconds, d.rmse));
     bench.summary(format("| %d 3 | %.0f%% | %.4f | %.5f |", minLevel, 100 * share, m.renderSeconds, d.rmse));
@@ -67,7 +53,7 @@ void stability(BenchContext& bench) {
     for (int naive = 0; naive < 2; ++naive) {
       const std::string name = format("acne_%d_%d", e, naive);
       Measured m = bench.render(bench.writeScene(name, acneScene(offset, naive)), name, {}, 1);
-      fractions[naive] = acneFraction(readImage(m.image));
+      fractions[naive] = acneShare(readImage(m.image));
     }
     rows.push_back(format("%g,%.5f,%.5f", offset, fractions[1], fractions[0]));
     bench.summary(format("| 1e%d | %.1f%% | %.1f%% |", e, 100 * fractions[1], 100 * fractions[0]));
@@ -80,7 +66,7 @@ void stability(BenchContext& bench) {
     Measured m = bench.render(bench.writeScene("degenerate", degenerateScene()), "degenerate", {}, 1);
     bench.summary(format("Zero-area triangles (collinear, two equal corners, one point thrice), a sliver, an edge-on "
                          "triangle and normals against the winding: %zu NaN or infinite pixels.\n",
-                         nanPixels(readImage(m.image))));
+                         nonFinitePixels(readImage(m.image))));
   }
   bench.summary("| a vertex coordinate written | sandray says |\n| --- | --- |");
   for (const char* text : {"nan", "inf", "1e999", "-1e40"}) {
@@ -106,11 +92,9 @@ void stability(BenchContext& bench) {
     const std::string name = format("glass_box_%d", depth);
     Measured m = bench.render(bench.writeScene(name, glassBoxScene(depth)), name, {}, 1);
     const Image img = readImage(m.image);
-    float largest = 0;
-    for (size_t i = 0; i < img.pixels.size(); i += 4)
-      largest = std::max({largest, img.pixels[i], img.pixels[i + 1], img.pixels[i + 2]});
-    rows.push_back(format("%d,%.5f,%.6f,%zu", depth, m.renderSeconds, largest, nanPixels(img)));
-    bench.summary(format("| %d | %.4f | %.4f | %zu |", depth, m.renderSeconds, largest, nanPixels(img)));
+    const float largest = largestColour(img);
+    rows.push_back(format("%d,%.5f,%.6f,%zu", depth, m.renderSeconds, largest, nonFinitePixels(img)));
+    bench.summary(format("| %d | %.4f | %.4f | %zu |", depth, m.renderSeconds, largest, nonFinitePixels(img)));
   }
   bench.writeCsv("glass_box", "depth,render_s,largest,nan_pixels", rows);
   bench.summary("");
