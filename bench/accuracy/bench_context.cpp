@@ -56,7 +56,7 @@ std::string BenchContext::variant(const std::string& file, const std::string& fr
   size_t at = text.find(from);
   if (at == std::string::npos) throw std::runtime_error(file + " has no '" + from + "' to replace");
   text.replace(at, from.size(), to);
-  // Beside the original in spirit: the same folder names, so relative $include paths still hold.
+  // In the scratch folder: the scenes find what they include through -I, not beside themselves.
   return writeScene(fs::path(file).stem().string() + "_" + std::to_string(std::hash<std::string>()(to)), text);
 }
 
