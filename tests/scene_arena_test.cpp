@@ -1,15 +1,50 @@
 // The render scene's shared memory: another process maps it read-only and finds the same
 // instances and vertices at its own addresses.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "render/renderer.h"
 #include "render/scene_arena.h"
+#include "render/stale_segments.h"
 #include "test_support.h"
 
 namespace sandray::test {
 namespace {
+
+// A process that has exited and been reaped: its pid is free (until the kernel reuses it).
+pid_t deadPid() {
+  pid_t child = fork();
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);
+  return child;
+}
+
+bool segmentExists(const std::string& name) {
+  int fd = shm_open(("/" + name).c_str(), O_RDONLY, 0);
+  if (fd >= 0) close(fd);
+  return fd >= 0;
+}
+
+void makeSegment(const std::string& name) {
+  int fd = shm_open(("/" + name).c_str(), O_CREAT | O_RDWR, 0600);
+  ASSERT_GE(fd, 0) << name;
+  close(fd);
+}
+
+TEST(SceneArena, SegmentsOfKilledProcessesAreRemovedAndLiveOnesKept) {
+  const std::string dead = "sandray-scene-" + std::to_string(deadPid()) + "-0";
+  const std::string live = "sandray-scene-" + std::to_string(getpid()) + "-977";
+  const std::string odd = "sandray-scene-notapid";
+  for (const std::string& name : {dead, live, odd}) makeSegment(name);
+  EXPECT_GE(render::removeStaleSegments("sandray-scene-"), 1u);
+  EXPECT_FALSE(segmentExists(dead));
+  EXPECT_TRUE(segmentExists(live));
+  EXPECT_TRUE(segmentExists(odd));
+  for (const std::string& name : {live, odd}) shm_unlink(("/" + name).c_str());
+}
 
 TEST(SceneArena, ArraysAreAllocatedReleasedAndCounted) {
   render::SceneArena arena(1 << 20);

@@ -1,9 +1,12 @@
 #include "render/scene_arena.h"
 
+#include "render/stale_segments.h"
+
 #include <boost/interprocess/managed_shared_memory.hpp>
 
 #include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -17,6 +20,13 @@ struct SceneArena::Segment {
 };
 
 SceneArena::SceneArena(size_t bytes) {
+  // Once a process: what killed renderers left behind (their names cannot be removed early:
+  // workers open them by name).
+  static std::once_flag swept;
+  std::call_once(swept, [] {
+    removeStaleSegments("sandray-scene-");
+    removeStaleSegments("sandray-worker-");
+  });
   static std::atomic<unsigned> counter{0};
   name_ = "sandray-scene-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   bip::shared_memory_object::remove(name_.c_str());  // a stale segment of a dead process with our pid
