@@ -120,24 +120,6 @@ std::string glassBoxScene(int traceDepth) {
   return s;
 }
 
-std::string lambertGridScene(int cells, int width, int height) {
-  std::string s =
-      "link \"bench_shaders.so\"\n"
-      "declare shader color \"b_point_light\" (color \"color\") version 1 apply light end declare\n"
-      "declare shader color \"b_lambert\" (color \"diffuse\", array light \"lights\") version 1 end declare\n"
-      "options \"opt\" samples 0 0 end options\n";
-  s += "camera \"cam\"\n    output \"rgba_fp\" \"exr\" \"out.exr\"\n    focal 1 aperture 1.6 aspect " +
-       number(double(width) / height) + " resolution " + std::to_string(width) + " " + std::to_string(height) +
-       "\nend camera\n"
-       "instance \"cam_i\" \"cam\" transform 0.9 0 0 0  0 0.9 0 0  0 0 1 0  0 0 -6 1 end instance\n"
-       "light \"l\" \"b_point_light\" (\"color\" 1 1 1) origin 1 2 3 end light\ninstance \"l_i\" \"l\" end instance\n"
-       "material \"m\" \"b_lambert\" (\"diffuse\" 0.8 0.8 0.8, \"lights\" [\"l_i\"]) end material\n";
-  s += bench::Grid(cells).asTrilist();
-  s += "instance \"g\" \"grid\" material \"m\" end instance\n"
-       "instgroup \"root\" \"cam_i\" \"l_i\" \"g\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n";
-  return s;
-}
-
 std::string instancesScene(int count) {
   std::string s = kLinkBoth;
   s += "options \"opt\" samples 0 0 end options\n";

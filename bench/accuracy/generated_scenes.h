@@ -1,6 +1,7 @@
 // The scenes of scripts/bench accuracy and of the stability tests that are made for each
 // setting rather than kept under bench/scenes: .mi text that links base.so and
-// accuracy_shaders.so (or bench_shaders.so) by name, for sandray's -L and -I to find.
+// accuracy_shaders.so by name, for sandray's -L and -I to find (the sandbox and scaling
+// parts render common/grid_scene.h's lambertGridScene).
 #pragma once
 
 #include <string>
@@ -31,9 +32,6 @@ std::string badVertexScene(const std::string& text);
 // looking at a flat-coloured floor below: most rays are caught by total internal reflection
 // until the trace depth ends them. Colours are at most 1, so no pixel may exceed 1.
 std::string glassBoxScene(int traceDepth);
-
-// bench_shaders' Lambert grid of 2 cells^2 triangles, a shadowed point light, width x height.
-std::string lambertGridScene(int cells, int width, int height);
 
 // `count` instances of one 200-triangle grid in a square array, 320 x 180 pixels.
 std::string instancesScene(int count);

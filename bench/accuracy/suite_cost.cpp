@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "common/grid_scene.h"
 #include "generated_scenes.h"
 #include "suites.h"
 
@@ -49,7 +50,7 @@ void sandboxCost(BenchContext& bench) {
                 "sandboxed render s | render ratio |\n| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
   auto measure = [&](const std::string& axis, int cells, int width, int height) {
     const std::string name = format("sandbox_%d_%dx%d", cells, width, height);
-    Pair p = alternate(bench, bench.writeScene(name, lambertGridScene(cells, width, height)), name);
+    Pair p = alternate(bench, bench.writeScene(name, bench::lambertGridScene(cells, width, height)), name);
     const double wallRatio = p.sandboxed.wallSeconds / p.inProcess.wallSeconds;
     const double renderRatio = p.sandboxed.renderSeconds / p.inProcess.renderSeconds;
     rows.push_back(format("%s,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", axis.c_str(), width * height, triangles(cells).c_str(),
@@ -82,7 +83,7 @@ void scaling(BenchContext& bench) {
   for (int cells : {22, 71, 224, 707, 2236}) {
     if (2.0 * cells * cells > maxTriangles * 1.01) break;
     const std::string name = format("triangles_%d", cells);
-    std::string text = lambertGridScene(cells, 320, 180);
+    std::string text = bench::lambertGridScene(cells, 320, 180);
     Measured m = bench.render(bench.writeScene(name, text), name, {"-sandbox", "off"});
     row("triangles", 2L * cells * cells, triangles(cells), m);
   }

@@ -93,8 +93,9 @@ void stability(BenchContext& bench) {
     Measured m = bench.render(bench.writeScene(name, glassBoxScene(depth)), name, {}, 1);
     const Image img = readImage(m.image);
     const float largest = largestColour(img);
-    rows.push_back(format("%d,%.5f,%.6f,%zu", depth, m.renderSeconds, largest, nonFinitePixels(img)));
-    bench.summary(format("| %d | %.4f | %.4f | %zu |", depth, m.renderSeconds, largest, nonFinitePixels(img)));
+    const size_t nonFinite = nonFinitePixels(img);
+    rows.push_back(format("%d,%.5f,%.6f,%zu", depth, m.renderSeconds, largest, nonFinite));
+    bench.summary(format("| %d | %.4f | %.4f | %zu |", depth, m.renderSeconds, largest, nonFinite));
   }
   bench.writeCsv("glass_box", "depth,render_s,largest,nan_pixels", rows);
   bench.summary("");

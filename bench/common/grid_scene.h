@@ -1,5 +1,6 @@
-// A waved grid of triangles as a .mi trilist object: the geometry of the scene benchmarks,
-// of scripts/bench accuracy and of the stability tests. Needs nothing but the standard library.
+// A waved grid of triangles as a .mi trilist object, and the scene around it that the sandbox
+// benchmarks render: the geometry of the scene benchmarks, of scripts/bench accuracy and of
+// the stability tests. Needs nothing but the standard library.
 #pragma once
 
 #include <cmath>
@@ -42,5 +43,25 @@ struct Grid {
     return s + "  end trilist\nend object\n";
   }
 };
+
+// bench_shaders' Lambert-shaded grid of 2 cells^2 triangles under a point light, width x
+// height pixels at one sample each, seen from 6 units above; no output statement (the
+// benchmarks give -o).
+inline std::string lambertGridScene(int cells, int width, int height) {
+  char aspect[32];
+  std::snprintf(aspect, sizeof aspect, "%.8g", double(width) / height);
+  return "link \"bench_shaders.so\"\n"
+         "declare shader color \"b_point_light\" (color \"color\") version 1 apply light end declare\n"
+         "declare shader color \"b_lambert\" (color \"diffuse\", array light \"lights\") version 1 end declare\n"
+         "options \"opt\" samples 0 0 end options\n"
+         "camera \"cam\" focal 1 aperture 1.6 aspect " + std::string(aspect) + " resolution " + std::to_string(width) +
+         " " + std::to_string(height) + " end camera\n"
+         "instance \"cam_i\" \"cam\" transform 0.9 0 0 0  0 0.9 0 0  0 0 1 0  0 0 -6 1 end instance\n"
+         "light \"l\" \"b_point_light\" (\"color\" 1 1 1) origin 1 2 3 end light\ninstance \"l_i\" \"l\" end instance\n"
+         "material \"m\" \"b_lambert\" (\"diffuse\" 0.8 0.8 0.8, \"lights\" [\"l_i\"]) end material\n" +
+         Grid(cells).asTrilist() +
+         "instance \"g\" \"grid\" material \"m\" end instance\n"
+         "instgroup \"root\" \"cam_i\" \"l_i\" \"g\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n";
+}
 
 }  // namespace bench

@@ -59,23 +59,8 @@ int main(int argc, char** argv) {
   }
   const std::string sandray = argv[1], shaders = argv[2];
   const int runs = argc > 3 ? std::atoi(argv[3]) : 5;
-  bench::Grid grid(707);
   const std::string scene = std::getenv("BENCH_SCENE") ? std::getenv("BENCH_SCENE") : "/tmp/bench_sandbox_" + std::to_string(getpid()) + ".mi";
-  {
-    std::ofstream out(scene);
-    out << "link \"bench_shaders.so\"\n"
-           "declare shader color \"b_point_light\" (color \"color\") version 1 apply light end declare\n"
-           "declare shader color \"b_lambert\" (color \"diffuse\", array light \"lights\") version 1 end declare\n"
-           "options \"opt\" samples 0 0 end options\n"
-           "camera \"cam\" focal 1 aperture 1.6 aspect 1.7777778 resolution 1920 1080 end camera\n"
-           "instance \"cam_i\" \"cam\" transform 0.9 0 0 0  0 0.9 0 0  0 0 1 0  0 0 -6 1 end instance\n"
-           "light \"l\" \"b_point_light\" (\"color\" 1 1 1) origin 1 2 3 end light\ninstance \"l_i\" \"l\" end instance\n"
-           "material \"m\" \"b_lambert\" (\"diffuse\" 0.8 0.8 0.8, \"lights\" [\"l_i\"]) end material\n"
-        << grid.asTrilist()
-        << "instance \"g\" \"grid\" material \"m\" end instance\n"
-           "instgroup \"root\" \"cam_i\" \"l_i\" \"g\" end instgroup\n"
-           "render \"root\" \"cam_i\" \"opt\"\n";
-  }
+  std::ofstream(scene) << bench::lambertGridScene(707, 1920, 1080);
   const std::string image = "/tmp/bench_sandbox_" + std::to_string(getpid()) + ".exr";
   std::vector<double> total[2], render[2], start;
   for (int r = 0; r < runs; ++r)

@@ -39,6 +39,28 @@ class ReturnedElements final : public mi::Target {
   void code(const std::string&, const SourceLocation&) override { ++outOfPlace; }
 };
 
+// Runs the instance's bound geometry shader here; `made` gets what it defined.
+void runBound(db::Database& db, plugins::ShaderHost& shaders, const plugins::BoundList& bound, db::Tag instance,
+              miCamera* camera, miOptions* options, Messages& messages, db::GeometryResult& made) {
+  const db::StoredElement* inst = db.get(instance);
+  const std::string scope = geometryScope(inst->element.name);
+  miState state;
+  std::memset(&state, 0, sizeof state);
+  state.version = MI_STATE_VERSION;
+  state.type = miRAY_NONE;
+  state.camera = camera;
+  state.options = options;
+  state.instance = instance;
+  miTag result = miNULLTAG;
+  plugins::GeometryEdit edit(db, messages, scope, inst->element.location);
+  {
+    plugins::GeometryEdit::Scope active(edit);
+    shaders.run(bound, &result, &state);
+  }
+  made.group = edit.finish(scope + "result");
+  made.names = edit.definedNames();
+}
+
 class GeometryPass {
  public:
   GeometryPass(db::Database& db, plugins::ShaderHost& shaders, miCamera* camera, miOptions* options,
@@ -90,8 +112,8 @@ class GeometryPass {
       }
       std::string text;
       if (!sandboxed_->runGeometry(db_, name, at, messages_, text) || !defineReturned(text, name, at, made)) return false;
-    } else if (!runGeometryShaderHere(db_, shaders_, instanceTag, camera_, options_, messages_, made)) {
-      return false;
+    } else {
+      runBound(db_, shaders_, bound, instanceTag, camera_, options_, messages_, made);
     }
     made.instanceVersion = version;
     if (!made.group)
@@ -154,25 +176,9 @@ class GeometryPass {
 bool runGeometryShaderHere(db::Database& db, plugins::ShaderHost& shaders, db::Tag instance, miCamera* camera,
                            miOptions* options, Messages& messages, db::GeometryResult& made) {
   const db::StoredElement* inst = db.get(instance);
-  if (!inst) return false;
   plugins::BoundList bound;
-  if (!shaders.bind(inst->element.shaders, bound)) return false;
-  const std::string scope = geometryScope(inst->element.name);
-  miState state;
-  std::memset(&state, 0, sizeof state);
-  state.version = MI_STATE_VERSION;
-  state.type = miRAY_NONE;
-  state.camera = camera;
-  state.options = options;
-  state.instance = instance;
-  miTag result = miNULLTAG;
-  plugins::GeometryEdit edit(db, messages, scope, inst->element.location);
-  {
-    plugins::GeometryEdit::Scope active(edit);
-    shaders.run(bound, &result, &state);
-  }
-  made.group = edit.finish(scope + "result");
-  made.names = edit.definedNames();
+  if (!inst || !shaders.bind(inst->element.shaders, bound)) return false;
+  runBound(db, shaders, bound, instance, camera, options, messages, made);
   return true;
 }
 

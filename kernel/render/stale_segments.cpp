@@ -10,11 +10,11 @@
 
 namespace sandray::render {
 
-size_t removeStaleSegments(const std::string& prefix, const std::string& folder) {
+size_t removeStaleSegments(const std::string& prefix) {
   namespace fs = std::filesystem;
   size_t removed = 0;
   std::error_code error;
-  for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+  for (fs::directory_iterator it("/dev/shm", error), end; !error && it != end; it.increment(error)) {
     const std::string name = it->path().filename().string();
     if (name.compare(0, prefix.size(), prefix) != 0) continue;
     char* after = nullptr;
@@ -23,7 +23,7 @@ size_t removeStaleSegments(const std::string& prefix, const std::string& folder)
     if (errno || pid <= 0 || *after != '-') continue;
     // Gone only when no process has the pid; one we may not signal (EPERM) is alive.
     if (kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
-    if (folder == "/dev/shm" ? shm_unlink(("/" + name).c_str()) == 0 : fs::remove(it->path(), error)) ++removed;
+    if (shm_unlink(("/" + name).c_str()) == 0) ++removed;
   }
   return removed;
 }

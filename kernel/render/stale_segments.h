@@ -8,9 +8,9 @@
 
 namespace sandray::render {
 
-// Removes the segments in `folder` named `prefix` + PID + "-..." whose PID no process has.
+// Removes the segments in /dev/shm named `prefix` + PID + "-..." whose PID no process has.
 // A live process's segments, and names that do not parse, are left alone. Returns how many
 // it removed. Never throws.
-size_t removeStaleSegments(const std::string& prefix, const std::string& folder = "/dev/shm");
+size_t removeStaleSegments(const std::string& prefix);
 
 }  // namespace sandray::render
