@@ -9,7 +9,7 @@
 
 namespace sandray::sandbox {
 
-// About 10 µs of spinning: a round trip to a busy peer costs that, a sleeping wake-up ~15 µs.
+// About 70 µs of spinning on this machine's CPUs (measured: 4,000 `pause` instructions).
 constexpr int kDefaultSpins = 4000;
 
 // Returns once `word` differs from `value` (true) or when `timeout` has passed (false),
@@ -17,5 +17,19 @@ constexpr int kDefaultSpins = 4000;
 bool waitWhileEquals(const std::atomic<uint32_t>& word, uint32_t value, std::chrono::nanoseconds timeout,
                      int spins = kDefaultSpins);
 void wakeAll(std::atomic<uint32_t>& word);
+
+// A futex word that counts the threads asleep on it, so that a change costs a system call
+// only when one sleeps. System calls are dear here: with page-table isolation and no PCID
+// (this machine), every kernel entry flushes the TLB of the shading code that made it.
+// A peer that forges `sleepers` can only make the other side wake late (every wait has a
+// deadline) or make system calls for nothing.
+struct SleeperWord {
+  std::atomic<uint32_t> value;
+  std::atomic<uint32_t> sleepers;
+};
+bool waitWhileEquals(SleeperWord& word, uint32_t value, std::chrono::nanoseconds timeout, int spins = kDefaultSpins);
+// Sets the word to `value` (or adds one) and wakes its sleepers, if any.
+void publish(SleeperWord& word, uint32_t value);
+void increment(SleeperWord& word);
 
 }  // namespace sandray::sandbox

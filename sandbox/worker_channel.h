@@ -1,7 +1,9 @@
 // The shared-memory block between the host and one sandbox worker incarnation: what the
-// worker needs to start, its breadcrumbs, and one job slot per render thread (the worker
-// runs a shading thread per slot), each holding the sample positions of a job and then
-// their results. A fresh block is made for every worker the host starts, and its name is
+// worker needs to start, its breadcrumbs, and one job slot per render thread, each holding
+// the sample positions of a job and then their results. The worker's shading threads are
+// fewer than the slots: thread t serves the slots t, t + threads, t + 2 threads, ..., so it
+// shades one slot's job while that slot's render thread on the host, woken, files the last
+// results and prepares the next. A fresh block is made for every worker the host starts, and its name is
 // removed from /dev/shm as soon as both sides have it mapped.
 //
 // Rules (../shared/DEPS.md §6): no lock is ever taken in this block; wake-ups are futex
@@ -15,6 +17,7 @@
 #include <type_traits>
 
 #include "render/render_settings.h"
+#include "sandbox/futex_word.h"
 
 namespace sandray::sandbox {
 
@@ -75,15 +78,19 @@ struct WorkerChannel {
   render::RenderStatistics counters;      // the worker's shading counts, after each job
   std::atomic<uint64_t> resultSize;       // bytes of .mi text in the result area, set before Ready
   uint32_t slotCount;                     // set by the host; the slots follow the block's header
+  uint32_t shadingThreads;                // set by the host: 1..slotCount
 };
 
-// One render thread's jobs. The host writes a job's positions and count, then increments
-// `request`; the worker's thread for the slot shades them and sets `response` to `request`.
+// One render thread's jobs. The host writes a job's positions and count, increments
+// `request`, then rings the doorbell of the shading thread that serves the slot (in the slot
+// with that thread's number); the thread shades them and sets `response` to `request`.
 struct JobSlot {
-  std::atomic<uint32_t> request;   // futex word
-  std::atomic<uint32_t> response;  // futex word
-  // The key of the breadcrumb of the code its thread runs now; 0: none. Stored around every
-  // shader call: on a cache line of its own, away from the words the host spins on.
+  std::atomic<uint32_t> request;
+  SleeperWord response;
+  // Shading thread k's, in slot k: incremented after every request to its slots.
+  alignas(64) SleeperWord doorbell;
+  // The key of the breadcrumb of the code running for this slot's job now; 0: none. Stored
+  // around every shader call: on a cache line of its own, away from the words the host spins on.
   alignas(64) std::atomic<uint64_t> running;
   alignas(64) int32_t jobCount;
   float xy[2 * kMaxJobSamples];
@@ -93,7 +100,7 @@ struct JobSlot {
 
 static_assert(std::is_trivially_copyable_v<render::ViewOverrides> && std::is_trivially_copyable_v<render::RenderStatistics>,
               "the overrides and the counts cross processes as bytes");
-static_assert(std::atomic<uint32_t>::is_always_lock_free && std::atomic<uint64_t>::is_always_lock_free &&
+static_assert(std::is_standard_layout_v<SleeperWord> && std::atomic<uint32_t>::is_always_lock_free && std::atomic<uint64_t>::is_always_lock_free &&
                   std::atomic<int32_t>::is_always_lock_free,
               "the channel's atomics must work across processes");
 

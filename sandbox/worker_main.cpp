@@ -34,7 +34,7 @@ using namespace sandray::sandbox;
 
 namespace {
 
-thread_local uint32_t tSlot = 0;  // the job slot this shading thread serves
+thread_local uint32_t tSlot = 0;  // the job slot whose job this shading thread runs
 WorkerChannel* gChannel = nullptr;
 std::atomic<bool> gStopping{false};  // the host asked to stop: exiting is not a failure
 
@@ -151,41 +151,58 @@ bool runGeometryShaderOf(const std::string& instance, Session& session, std::str
   return true;
 }
 
-// One shading thread: the jobs of slot `slot` until the host asks to stop (or disappears).
-void serveSlot(WorkerChannel& channel, uint32_t slot, render::Renderer& renderer, const plugins::ShaderHost& shaders,
-               std::mutex& publishing) {
+// Shades the job waiting in slot `slot` (its request is not yet answered).
+void shadeJob(WorkerChannel& channel, uint32_t slot, render::Renderer& renderer, const plugins::ShaderHost& shaders,
+              std::mutex& publishing) {
   tSlot = slot;
-  render::Renderer::setThreadIndex(int(slot));
   JobSlot& job = jobSlot(channel, slot);
-  uint32_t done = job.response.load(std::memory_order_acquire);
+  const uint32_t request = job.request.load(std::memory_order_acquire);
+  int count = std::clamp(job.jobCount, 0, kMaxJobSamples);
+  // Shaded in this thread's own memory, then copied out at once: stores into the slot's
+  // lines, which the host read last, would each wait for the line to come back from its
+  // core, and shading would stall behind them (measured: one thread's render of the
+  // benchmark scene 0.72 s before, 0.63 s after, 0.56 s in-process).
+  thread_local std::vector<float> xy, values;
+  thread_local std::vector<uint8_t> answered;
+  xy.assign(job.xy, job.xy + 2 * count);
+  values.resize(size_t(kSampleFloats) * count);
+  answered.resize(size_t(count));
+  renderer.shadeSamples(count, xy.data(), values.data(), answered.data());
+  std::memcpy(job.values, values.data(), values.size() * sizeof(float));
+  std::memcpy(job.answered, answered.data(), answered.size());
+  {
+    std::lock_guard<std::mutex> hold(publishing);
+    channel.counters = renderer.shadingStatistics();
+    channel.counters.errorShaderRuns = shaders.errorShaderRuns();
+  }
+  publish(job.response, request);
+}
+
+// Shading thread `thread`: the jobs of its slots (thread, thread + threads, ...), taken in
+// turn, until the host asks to stop (or disappears).
+void serveSlots(WorkerChannel& channel, uint32_t thread, render::Renderer& renderer, const plugins::ShaderHost& shaders,
+                std::mutex& publishing) {
+  render::Renderer::setThreadIndex(int(thread));
+  std::vector<uint32_t> mine;
+  for (uint32_t slot = thread; slot < channel.slotCount; slot += channel.shadingThreads) mine.push_back(slot);
+  SleeperWord& doorbell = jobSlot(channel, thread).doorbell;
+  size_t next = 0;  // where the next look for a job starts: the slots take turns
   for (;;) {
-    if (!waitWhileEquals(job.request, done, std::chrono::milliseconds(200))) {
-      if (getppid() == 1 || channel.stop.load(std::memory_order_acquire)) return;  // the host is gone, or done
-      continue;
-    }
     if (channel.stop.load(std::memory_order_acquire)) return;
-    uint32_t request = job.request.load(std::memory_order_acquire);
-    int count = std::clamp(job.jobCount, 0, kMaxJobSamples);
-    // Shaded in this thread's own memory, then copied out at once: stores into the slot's
-    // lines, which the host read last, would each wait for the line to come back from its
-    // core, and shading would stall behind them (measured: one thread's render of the
-    // benchmark scene 0.72 s before, 0.63 s after, 0.56 s in-process).
-    thread_local std::vector<float> xy, values;
-    thread_local std::vector<uint8_t> answered;
-    xy.assign(job.xy, job.xy + 2 * count);
-    values.resize(size_t(kSampleFloats) * count);
-    answered.resize(size_t(count));
-    renderer.shadeSamples(count, xy.data(), values.data(), answered.data());
-    std::memcpy(job.values, values.data(), values.size() * sizeof(float));
-    std::memcpy(job.answered, answered.data(), answered.size());
-    {
-      std::lock_guard<std::mutex> hold(publishing);
-      channel.counters = renderer.shadingStatistics();
-      channel.counters.errorShaderRuns = shaders.errorShaderRuns();
+    // Read before looking: a request made after the look changes it, so the wait below ends.
+    const uint32_t rung = doorbell.value.load(std::memory_order_acquire);
+    bool served = false;
+    for (size_t k = 0; k < mine.size() && !served; ++k) {
+      const size_t i = (next + k) % mine.size();
+      JobSlot& job = jobSlot(channel, mine[i]);
+      if (job.request.load(std::memory_order_acquire) == job.response.value.load(std::memory_order_relaxed)) continue;
+      if (channel.stop.load(std::memory_order_acquire)) return;
+      shadeJob(channel, mine[i], renderer, shaders, publishing);
+      next = i + 1;
+      served = true;
     }
-    done = request;
-    job.response.store(request, std::memory_order_release);
-    wakeAll(job.response);
+    if (!served && !waitWhileEquals(doorbell, rung, std::chrono::milliseconds(200)) && getppid() == 1)
+      return;  // the host is gone
   }
 }
 
@@ -216,7 +233,8 @@ int main(int argc, char** argv) {
   }
   const char* base = static_cast<const char*>(block);
   auto inBlock = [&](uint64_t offset, uint64_t size) { return offset <= blockSize && size <= blockSize - offset; };
-  if (channel.slotCount == 0 || channel.slotCount > uint32_t(kMaxSlots) || channelBytes(channel.slotCount, 0) > blockSize)
+  if (channel.slotCount == 0 || channel.slotCount > uint32_t(kMaxSlots) || channel.shadingThreads == 0 ||
+      channel.shadingThreads > channel.slotCount || channelBytes(channel.slotCount, 0) > blockSize)
     return setupFailed(channel, "the channel block is malformed");
   gChannel = &channel;
   // Shader code that calls exit() is named by the thread it ran on; with other shading
@@ -226,7 +244,7 @@ int main(int argc, char** argv) {
       [](int status, void*) {
         if (gStopping) return;
         blameThisThread();
-        if (gChannel->slotCount > 1) _exit(status);
+        if (gChannel->shadingThreads > 1) _exit(status);
       },
       nullptr);
   if (!inBlock(channel.snapshotOffset, channel.snapshotSize) || !inBlock(channel.readableOffset, channel.readableSize))
@@ -299,13 +317,13 @@ int main(int argc, char** argv) {
     return setupFailed(channel, "the scene snapshot does not name its camera instance and options");
   channel.state.store(uint32_t(WorkerState::Ready), std::memory_order_release);
   wakeAll(channel.state);
-  // A shading thread per slot, this one serving slot 0.
+  // The shading threads, this one the first.
   std::mutex publishing;
   std::vector<std::thread> threads;
-  for (uint32_t slot = 1; slot < channel.slotCount; ++slot)
-    threads.emplace_back(serveSlot, std::ref(channel), slot, std::ref(renderer), std::cref(session.shaders()),
+  for (uint32_t thread = 1; thread < channel.shadingThreads; ++thread)
+    threads.emplace_back(serveSlots, std::ref(channel), thread, std::ref(renderer), std::cref(session.shaders()),
                          std::ref(publishing));
-  serveSlot(channel, 0, renderer, session.shaders(), publishing);
+  serveSlots(channel, 0, renderer, session.shaders(), publishing);
   gStopping = true;
   for (std::thread& t : threads) t.join();
   for (const plugins::ShaderHost::NonFinite& n : session.shaders().takeNonFiniteResults())

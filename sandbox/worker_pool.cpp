@@ -30,9 +30,11 @@ const char* const kSystemFolders[] = {"/lib", "/lib64", "/usr/lib", "/usr/lib64"
 // several, docs/benchmarks.md). Render thread k hands its jobs to slot k.
 class PooledShading final : public render::SandboxedShading {
  public:
-  PooledShading(WorkerPool& pool, WorkerLaunch launch, int threads, std::chrono::nanoseconds deadline, Messages& messages)
+  PooledShading(WorkerPool& pool, WorkerLaunch launch, int threads, int renderThreads, std::chrono::nanoseconds deadline,
+                Messages& messages)
       : pool_(pool), launch_(std::move(launch)), deadline_(deadline), messages_(messages) {
-    launch_.slots = uint32_t(std::clamp(threads, 1, kMaxSlots));
+    launch_.slots = uint32_t(std::clamp(renderThreads, 1, kMaxSlots));
+    launch_.shadingThreads = uint32_t(std::clamp(threads, 1, int(launch_.slots)));
   }
 
   // Starts the worker. False after reporting when it cannot start (twice).
@@ -200,7 +202,8 @@ std::unique_ptr<render::SandboxedShading> WorkerPool::begin(const render::Sandbo
   // A job is at most kMaxJobSamples eye rays with everything they spawn.
   double jobSeconds = settings_.jobTimeoutSeconds > 0 ? settings_.jobTimeoutSeconds : 20 + 5 * millions;
   auto deadline = std::chrono::duration_cast<std::chrono::nanoseconds>(Seconds(jobSeconds));
-  auto shading = std::make_unique<PooledShading>(*this, std::move(launch), std::max(1, frame.threads), deadline, messages);
+  auto shading = std::make_unique<PooledShading>(*this, std::move(launch), std::max(1, frame.threads),
+                                                 std::max(1, frame.renderThreads), deadline, messages);
   shading->at_ = frame.at;
   messages.info(Module::Sandbox, frame.at,
                 "shading in a sandbox worker with " + std::to_string(std::max(1, frame.threads)) + " threads (" +

@@ -92,6 +92,7 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   // A fresh block for every incarnation: nothing a dead worker left behind is reused.
   blockName_ = "/sandray-worker-" + std::to_string(getpid()) + "-" + std::to_string(gBlocks.fetch_add(1));
   slots_ = std::clamp<uint32_t>(launch.slots, 1, kMaxSlots);
+  shadingThreads_ = std::clamp<uint32_t>(launch.shadingThreads, 1, slots_);
   sequence_.assign(slots_, 0);
   const size_t header = channelBytes(slots_, 0);
   blockSize_ = channelBytes(slots_, launch.snapshot.size() + launch.readableFolders.size() + launch.resultCapacity);
@@ -113,6 +114,7 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   channel_ = new (block_) WorkerChannel();
   WorkerChannel& c = *channel_;
   c.slotCount = slots_;
+  c.shadingThreads = shadingThreads_;
   for (uint32_t i = 0; i < slots_; ++i) new (&jobSlot(c, i)) JobSlot();
   c.failedSlot.store(-1);
   c.magic = kChannelMagic;
@@ -240,7 +242,7 @@ WorkerProcess::JobResult WorkerProcess::shade(uint32_t slot, int count, const fl
   std::memcpy(job.xy, xy, sizeof(float) * 2 * size_t(count));
   const uint32_t number = ++sequence_[slot];
   job.request.store(number, std::memory_order_release);
-  wakeAll(job.request);
+  ringDoorbell(slot);
   const auto until = std::chrono::steady_clock::now() + deadline;
   // Only this thread writes the slot's request; the worker may write anything anywhere.
   auto corrupted = [&] {
@@ -253,7 +255,7 @@ WorkerProcess::JobResult WorkerProcess::shade(uint32_t slot, int count, const fl
     return JobResult::Failed;
   };
   for (;;) {
-    uint32_t response = job.response.load(std::memory_order_acquire);
+    uint32_t response = job.response.value.load(std::memory_order_acquire);
     if (response == number) break;
     if (dead_) return JobResult::Lost;
     if (response != number - 1) return corrupted();
@@ -297,6 +299,8 @@ WorkerProcess::JobResult WorkerProcess::shade(uint32_t slot, int count, const fl
   return JobResult::Done;
 }
 
+void WorkerProcess::ringDoorbell(uint32_t slot) { increment(jobSlot(*channel_, slot % shadingThreads_).doorbell); }
+
 render::RenderStatistics WorkerProcess::counters() const {
   return channel_ ? channel_->counters : render::RenderStatistics{};
 }
@@ -322,7 +326,7 @@ void WorkerProcess::stop(Messages& messages) {
   channel_->stop.store(1, std::memory_order_release);
   for (uint32_t i = 0; i < slots_; ++i) {
     jobSlot(*channel_, i).request.store(sequence_[i] + 1, std::memory_order_release);
-    wakeAll(jobSlot(*channel_, i).request);
+    ringDoorbell(i);
   }
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
   int status;
@@ -360,7 +364,7 @@ WorkerFailure WorkerProcess::bury(bool timedOut, const char* why, Messages& mess
 WorkerFailure WorkerProcess::died(int status, Messages& messages) {
   dead_ = true;
   // Wake the other slots' threads: their jobs are lost with the worker.
-  for (uint32_t i = 0; channel_ && i < slots_; ++i) wakeAll(jobSlot(*channel_, i).response);
+  for (uint32_t i = 0; channel_ && i < slots_; ++i) wakeAll(jobSlot(*channel_, i).response.value);
   WorkerFailure failure;
   if (WIFSIGNALED(status)) {
     int sig = WTERMSIG(status);

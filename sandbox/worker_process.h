@@ -32,7 +32,8 @@ struct WorkerLaunch {
   uint64_t addressSpaceLimit = 0;
   std::vector<std::string> quarantined;
   std::chrono::milliseconds setupTimeout{60000};
-  uint32_t slots = 1;     // shading threads
+  uint32_t slots = 1;           // render threads of the host
+  uint32_t shadingThreads = 1;  // threads of the worker, each serving every shadingThreads-th slot
   bool callOnly = false;  // a worker for one `call` statement (at the end of the snapshot)
   std::string geometryInstance;  // with callOnly: run this instance's geometry shader instead
   size_t resultCapacity = 0;     // bytes it may write of what that shader made
@@ -82,6 +83,8 @@ class WorkerProcess {
   // The slot the worker blamed itself on, if it is a real one; else -1.
   int failedSlot() const;
   void releaseBlock();
+  // Tells the shading thread that serves `slot` that it has a job.
+  void ringDoorbell(uint32_t slot);
 
   std::mutex lifecycle_;  // reaping, burying and the message pipe: any slot's thread may do them
   std::atomic<bool> dead_{false};
@@ -94,7 +97,7 @@ class WorkerProcess {
   void* block_ = nullptr;
   size_t blockSize_ = 0;
   WorkerChannel* channel_ = nullptr;
-  uint32_t slots_ = 0;
+  uint32_t slots_ = 0, shadingThreads_ = 1;
   uint64_t resultOffset_ = 0, resultCapacity_ = 0;  // the geometry result area, as the host laid it out
   std::vector<uint32_t> sequence_;     // per slot: the last job's number
   std::vector<Breadcrumb> knownCode_;  // copied when the worker was ready: what it may run

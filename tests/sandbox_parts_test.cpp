@@ -1,12 +1,15 @@
 // The sandbox's parts that need no worker: which libraries are trusted, reading a library's
-// exported names without loading it (malformed files included), and the scene snapshot a
-// worker reads (tags kept across deleted elements, object geometry left out).
+// exported names without loading it (malformed files included), the scene snapshot a
+// worker reads (tags kept across deleted elements, object geometry left out), and the
+// futex words that wake a sleeping peer only when it sleeps.
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <thread>
 
 #include "plugins/elf_exports.h"
 #include "plugins/library_registry.h"
+#include "sandbox/futex_word.h"
 #include "sandbox/scene_snapshot.h"
 #include "test_support.h"
 
@@ -83,6 +86,41 @@ TEST(SceneSnapshot, ElementsKeepTheirTagsAndObjectsLoseTheirGeometry) {
   }
   EXPECT_FALSE(worker.session->database().find("b"));
   EXPECT_EQ(worker.session->database().maxTag(), db.maxTag());
+}
+
+// Two threads hand a turn back and forth, never spinning, so every wait that does not find
+// the turn already passed sleeps in the kernel. A wake-up lost between a sleeper saying so
+// and falling asleep would leave a wait to run into its (long) deadline and return false.
+TEST(SleeperWord, NoWakeUpIsLostBetweenTwoSleepingThreads) {
+  sandbox::SleeperWord ping{}, pong{};
+  constexpr uint32_t kRounds = 5000;
+  const auto patience = std::chrono::seconds(5);
+  std::atomic<bool> lost{false};  // either side: the first lost wake-up ends both loops
+  std::thread answerer([&] {
+    for (uint32_t round = 1; round <= kRounds && !lost; ++round) {
+      if (!sandbox::waitWhileEquals(ping, round - 1, patience, 0)) lost = true;
+      sandbox::publish(pong, round);
+    }
+  });
+  uint32_t rounds = 0;
+  for (uint32_t round = 1; round <= kRounds && !lost; ++round, ++rounds) {
+    sandbox::publish(ping, round);
+    if (!sandbox::waitWhileEquals(pong, round - 1, patience, 0)) lost = true;
+  }
+  sandbox::publish(ping, kRounds + 1);  // an answerer still waiting goes on, and ends
+  answerer.join();
+  EXPECT_FALSE(lost.load()) << "a wait ran into its deadline after " << rounds << " rounds";
+  EXPECT_EQ(ping.sleepers.load(), 0u);  // every sleeper said it woke
+  EXPECT_EQ(pong.sleepers.load(), 0u);
+}
+
+TEST(SleeperWord, AnUnchangedWordTimesOutAndAChangedOneReturnsAtOnce) {
+  sandbox::SleeperWord doorbell{};
+  EXPECT_FALSE(sandbox::waitWhileEquals(doorbell, 0, std::chrono::milliseconds(5), 0));
+  EXPECT_EQ(doorbell.sleepers.load(), 0u);
+  sandbox::increment(doorbell);
+  EXPECT_EQ(doorbell.value.load(), 1u);
+  EXPECT_TRUE(sandbox::waitWhileEquals(doorbell, 0, std::chrono::hours(1), 0));
 }
 
 }  // namespace

@@ -161,8 +161,9 @@ class AdaptiveSampler {
     }
     int count = int(todo.size() / 2);
     if (count == 0) return;
-    values.assign(size_t(count) * kSampleValues, 0.0f);
-    answered.assign(size_t(count), 0);
+    // Not cleared: the source answers every position, and only answered values are read.
+    values.resize(size_t(count) * kSampleValues);
+    answered.resize(size_t(count));
     source_.sampleMany(count, xy.data(), values.data(), answered.data());
     for (int k = 0; k < count; ++k) {
       float* c = lattice_.color(todo[2 * k], todo[2 * k + 1]);

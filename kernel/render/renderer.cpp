@@ -388,7 +388,8 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
     if (f->args.size() > 2) sampling.filter.height = static_cast<float>(f->args[2].number);
   }
   // Every sample is keyed by its position: the image does not depend on the number of threads.
-  tbb::task_arena arena(threads_ > 0 ? threads_ : tbb::task_arena::automatic);
+  const int threads = threads_ > 0 ? threads_ : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(sandboxedRender ? threads * kRenderThreadsPerShadingThread : threads);
   std::unique_ptr<SandboxedShading> sandboxed;
   if (sandboxedRender) {
     SandboxedFrame frame;
@@ -397,7 +398,8 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
     frame.cameraInstance = cameraInstance.element.name;
     frame.options = options.element.name;
     frame.overrides = overrides_;
-    frame.threads = arena.max_concurrency();
+    frame.threads = threads;
+    frame.renderThreads = arena.max_concurrency();
     frame.triangles = stats_.triangles;
     frame.at = at;
     for (const auto& [tag, file] : textureFiles_) frame.textureFiles[tag] = canonicalPath(file.path);

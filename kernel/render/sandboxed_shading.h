@@ -16,13 +16,19 @@
 
 namespace sandray::render {
 
+// A sandboxed render runs this many render threads for each shading thread of its worker:
+// while the worker shades one render thread's job, another files its results and makes its
+// next job, so the worker seldom waits for the host (measured: docs/benchmarks.md).
+constexpr int kRenderThreadsPerShadingThread = 2;
+
 // What the workers of one render need to know.
 struct SandboxedFrame {
   const db::Database* database = nullptr;  // the scene as it is now: the workers get a snapshot
   const SceneArena* arena = nullptr;       // the compiled render scene
   std::string cameraInstance, options;     // the render statement's names
   RenderOverrides overrides;
-  int threads = 1;          // render threads: a shading thread of the worker each
+  int threads = 1;          // the render's threads (-threads): the worker's shading threads
+  int renderThreads = 1;    // the host's threads sampling the image: kRenderThreadsPerShadingThread as many
   size_t triangles = 0;     // the scene's size, for the default job deadline
   SourceLocation at;        // the render statement
   std::map<db::Tag, std::string> textureFiles;  // image texture elements: the files they resolved to
