@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "base/cache_line_allocator.h"
 #include "cmd/geometry_shaders.h"
 #include "cmd/session.h"
 #include "mi/echo_writer.h"
@@ -162,8 +163,8 @@ void shadeJob(WorkerChannel& channel, uint32_t slot, render::Renderer& renderer,
   // lines, which the host read last, would each wait for the line to come back from its
   // core, and shading would stall behind them (measured: one thread's render of the
   // benchmark scene 0.72 s before, 0.63 s after, 0.56 s in-process).
-  thread_local std::vector<float> xy, values;
-  thread_local std::vector<uint8_t> answered;
+  thread_local sandray::PerThreadVector<float> xy, values;
+  thread_local sandray::PerThreadVector<uint8_t> answered;
   xy.assign(job.xy, job.xy + 2 * count);
   values.resize(size_t(kSampleFloats) * count);
   answered.resize(size_t(count));

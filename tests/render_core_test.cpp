@@ -1,9 +1,13 @@
-// Camera rays, pixel filters and sample random numbers against closed forms; the progress bar.
+// Camera rays, pixel filters and sample random numbers against closed forms; the progress
+// bar; the per-thread vectors that share no cache line with anything else.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <thread>
 
+#include "base/cache_line_allocator.h"
 #include "render/camera_model.h"
 #include "render/pixel_filter.h"
 #include "render/progress_bar.h"
@@ -169,6 +173,37 @@ TEST(ProgressBar, FinishesAtOneHundredPercentOnItsOwnLine) {
   EXPECT_EQ(text.back(), '\n');
   EXPECT_NE(text.rfind("\rrender 100% [####################]"), std::string::npos) << text;
   EXPECT_EQ(drawnBy(false), "");  // not a terminal: silent
+}
+
+// The contract the render threads rely on: a block starts on a cache line and owns every
+// line it touches, so blocks allocated one after another (as a thread's scratch vectors and
+// the scene's small objects are) never share one.
+TEST(CacheLineAllocator, BlocksStartOnALineAndShareNoLineWithOtherAllocations) {
+  CacheLineAllocator<float> floats;
+  struct Block {
+    uintptr_t first, last;  // the first and last cache line it may touch, as the allocator rounds
+  };
+  std::vector<Block> blocks;
+  std::vector<std::pair<float*, size_t>> live;
+  std::vector<std::unique_ptr<char[]>> neighbours;  // plain allocations in between
+  for (size_t n : {1, 3, 15, 16, 17, 100, 1000}) {
+    float* p = floats.allocate(n);
+    live.push_back({p, n});
+    neighbours.push_back(std::make_unique<char[]>(24));
+    const auto at = reinterpret_cast<uintptr_t>(p);
+    EXPECT_EQ(at % kCacheLine, 0u) << n << " floats";
+    const size_t bytes = (n * sizeof(float) + kCacheLine - 1) / kCacheLine * kCacheLine;
+    blocks.push_back({at / kCacheLine, (at + bytes - 1) / kCacheLine});
+    const auto neighbour = reinterpret_cast<uintptr_t>(neighbours.back().get()) / kCacheLine;
+    for (const Block& b : blocks) EXPECT_FALSE(neighbour >= b.first && neighbour <= b.last);
+  }
+  for (size_t i = 0; i < blocks.size(); ++i)
+    for (size_t j = i + 1; j < blocks.size(); ++j)
+      EXPECT_TRUE(blocks[i].last < blocks[j].first || blocks[j].last < blocks[i].first);
+  for (auto& [p, n] : live) floats.deallocate(p, n);
+  PerThreadVector<int> scratch(5, 7);
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(scratch.data()) % kCacheLine, 0u);
+  EXPECT_EQ(scratch[4], 7);
 }
 
 }  // namespace

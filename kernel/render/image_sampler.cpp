@@ -7,6 +7,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "base/cache_line_allocator.h"
 #include "render/sample_pattern.h"
 
 namespace sandray::render {
@@ -140,9 +141,9 @@ class AdaptiveSampler {
 
   // Traces the points of `batch` (`pairs` lattice i j pairs) not traced yet, together.
   void trace(const int* batch, size_t pairs, uint64_t& taken) {
-    thread_local std::vector<float> xy, values;
-    thread_local std::vector<uint8_t> answered;
-    thread_local std::vector<int> todo;
+    thread_local PerThreadVector<float> xy, values;
+    thread_local PerThreadVector<uint8_t> answered;
+    thread_local PerThreadVector<int> todo;
     todo.clear();
     xy.clear();
     float jitterScale = settings_.jitter * tracedStep_ * spacing_;
@@ -179,7 +180,7 @@ class AdaptiveSampler {
   // their far corners belong to the next cells, and the window's last points are the near
   // corners of the last cells, so each cell traces one point. All of them together.
   void sampleUniformRows(int cy0, int cy1, uint64_t& taken) {
-    thread_local std::vector<int> batch;
+    thread_local PerThreadVector<int> batch;
     batch.clear();
     for (int j = cy0; j < std::min(cy1, windowY_); ++j)
       for (int i = 0; i < windowX_; ++i) batch.insert(batch.end(), {i, j});
@@ -189,7 +190,7 @@ class AdaptiveSampler {
   // One row of `min` cells (of more than one lattice step): their corners traced together,
   // then each cell refined.
   void sampleRow(int cy, uint64_t& taken) {
-    thread_local std::vector<int> batch;
+    thread_local PerThreadVector<int> batch;
     batch.clear();
     int j0 = cy * cell_;
     for (int cx = 0; cx <= cellsX_; ++cx) batch.insert(batch.end(), {cx * cell_, j0, cx * cell_, j0 + cell_});
@@ -212,7 +213,7 @@ class AdaptiveSampler {
   // sandbox worker gets them in one job; Embree traces them as packets). The result does not
   // depend on the order: corners are always traced points, and fill() lets finer cells win.
   void refineRow(int j0, uint64_t& taken) {
-    thread_local std::vector<int> cells, split, batch;
+    thread_local PerThreadVector<int> cells, split, batch;
     cells.clear();
     for (int cx = 0; cx < cellsX_; ++cx) cells.insert(cells.end(), {cx * cell_, j0});
     for (int s = cell_; !cells.empty(); s /= 2) {

@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "base/cache_line_allocator.h"
 #include "base/files.h"
 #include "render/pixel_filter.h"
 #include "render/ray_math.h"
@@ -135,8 +136,8 @@ void Renderer::sampleMany(int count, const float* xy, float* values, uint8_t* an
   if (!lens_.empty()) return SampleSource::sampleMany(count, xy, values, answered);
   tCounters.thread = shadingThread();
   // Eye rays of neighbouring samples are coherent: Embree traces them together as packets.
-  thread_local std::vector<RTCRayHit> hits;
-  thread_local std::vector<Ray> rays;
+  thread_local PerThreadVector<RTCRayHit> hits;
+  thread_local PerThreadVector<Ray> rays;
   hits.resize(size_t(count));
   rays.resize(size_t(count));
   for (int k = 0; k < count; ++k) {

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <vector>
 
+#include "base/cache_line_allocator.h"
 #include "render/ray_math.h"
 #include "shader.h"
 
@@ -31,7 +32,7 @@ bool Renderer::culls(const SceneInstance& instance, const Vec3& normal, const Ve
 
 namespace {
 
-thread_local std::vector<ShadingFootprint> tFootprints;
+thread_local std::vector<ShadingFootprint, CacheLineAllocator<ShadingFootprint>> tFootprints;  // written per shading point
 
 // What the last ray traced from a state met, kept after its trace returns: shaders read
 // state->child->dist, point and normal then (mib_dielectric's absorption, for one), as in

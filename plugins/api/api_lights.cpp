@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "base/cache_line_allocator.h"
 #include "first_time.h"
 #include "plugins/shader_host.h"
 #include "shader.h"
@@ -158,13 +159,13 @@ sandray::plugins::RenderServices* quietServices() {
 }
 
 // Tags handed to shaders stay valid until the next call on the same thread.
-std::vector<miTag>& threadList() {
-  thread_local std::vector<miTag> list;
+sandray::PerThreadVector<miTag>& threadList() {
+  thread_local sandray::PerThreadVector<miTag> list;
   return list;
 }
 
 void handOut(const std::vector<unsigned>& tags, int* n, miTag** lights) {
-  std::vector<miTag>& list = threadList();
+  sandray::PerThreadVector<miTag>& list = threadList();
   list.assign(tags.begin(), tags.end());
   *n = static_cast<int>(list.size());
   *lights = list.empty() ? nullptr : list.data();
