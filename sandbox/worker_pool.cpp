@@ -25,9 +25,10 @@ const char* const kSystemFolders[] = {"/lib", "/lib64", "/usr/lib", "/usr/lib64"
                                       "/etc/ld.so.cache", "/sys/devices/system/cpu",
                                       "/proc/self"};  // its own process only: Landlock resolves it to the worker's pid
 
-// One render's shading in a sandbox worker: one process with a shading thread per render
-// thread (measured against a process per thread: one BVH build and one start instead of
-// several, docs/benchmarks.md). Render thread k hands its jobs to slot k.
+// One render's shading in a sandbox worker: one process with a shading thread per thread of
+// the render (measured against a process per thread: one BVH build and one start instead of
+// several, docs/benchmarks.md). Render thread k hands its jobs to slot k; the host has
+// kRenderThreadsPerShadingThread render threads per shading thread.
 class PooledShading final : public render::SandboxedShading {
  public:
   PooledShading(WorkerPool& pool, WorkerLaunch launch, int threads, int renderThreads, std::chrono::nanoseconds deadline,

@@ -1,9 +1,10 @@
 // The sandbox engine: for each render that reaches a sandboxed library, one worker process
-// with a shading thread per render thread, each handed the jobs of its render thread. It
-// supervises it: a worker that crashes, exits, hangs past the job deadline or breaks the
-// policy is reaped, a new one starts, and the jobs that were in flight are shaded again. The shader the breadcrumb names is quarantined after
-// its second failure in the session (the error shader runs instead, and the image is
-// marked degraded). Failures are listed when the render finishes.
+// with a shading thread per thread of the render, each serving the job slots of two render
+// threads. It supervises the worker: one that crashes, exits, hangs past the job deadline or
+// breaks the policy is reaped, a new one starts, and the jobs that were in flight are shaded
+// again. The shader the breadcrumb names is quarantined after its second failure in the
+// session (the error shader runs instead, and the image is marked degraded). Failures are
+// listed when the render finishes.
 #pragma once
 
 #include <map>

@@ -35,8 +35,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // The suite's own shader libraries are trusted: sampling is measured in-process, and only
+  // the sandbox part puts shading in a worker (-sandbox all).
   SandrayCommand command(sandray, {build + "/base_shaders", build + "/bench"},
-                         {source + "/base_shaders", source + "/bench/accuracy"});
+                         {source + "/base_shaders", source + "/bench/accuracy"},
+                         {build + "/bench/accuracy_shaders.so", build + "/bench/bench_shaders.so"});
   BenchContext bench(command, source + "/bench/scenes", charts, runs);
   bench.summary(format("Every time is the median of %d runs (references: one run), in one session on one machine.\n",
                        runs));

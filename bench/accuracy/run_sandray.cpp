@@ -26,10 +26,11 @@ double phase(const std::string& log, const char* name) {
 }  // namespace
 
 SandrayCommand::SandrayCommand(std::string sandray, std::vector<std::string> libraryDirs,
-                               std::vector<std::string> includeDirs)
+                               std::vector<std::string> includeDirs, std::vector<std::string> trustedLibraries)
     : sandray_(std::move(sandray)) {
   for (const std::string& dir : libraryDirs) fixedArgs_.insert(fixedArgs_.end(), {"-L", dir});
   for (const std::string& dir : includeDirs) fixedArgs_.insert(fixedArgs_.end(), {"-I", dir});
+  for (const std::string& library : trustedLibraries) fixedArgs_.insert(fixedArgs_.end(), {"-trust", library});
 }
 
 RunResult SandrayCommand::run(const std::string& scene, const std::string& image,

@@ -20,8 +20,9 @@ struct RunResult {
 
 class SandrayCommand {
  public:
-  // `sandray`: the executable; the folders go to -L and -I.
-  SandrayCommand(std::string sandray, std::vector<std::string> libraryDirs, std::vector<std::string> includeDirs);
+  // `sandray`: the executable; the folders go to -L and -I, the libraries to -trust.
+  SandrayCommand(std::string sandray, std::vector<std::string> libraryDirs, std::vector<std::string> includeDirs,
+                 std::vector<std::string> trustedLibraries = {});
   // Renders `scene` with `-verbose 4 -o image` and the extra arguments. Never throws.
   RunResult run(const std::string& scene, const std::string& image, const std::vector<std::string>& args) const;
 
