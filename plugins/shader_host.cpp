@@ -20,14 +20,14 @@ namespace {
 constexpr int kMaxGraphDepth = 64;
 
 // Written at every shader call: on cache lines of their own (cache_line_allocator.h).
-thread_local std::vector<ShaderInstance*, CacheLineAllocator<ShaderInstance*>> tCallStack;
+thread_local PerThreadVector<ShaderInstance*> tCallStack;
 thread_local uint64_t tEpoch = 1;      // the shading point whose results are cached
 thread_local uint64_t tNextEpoch = 1;
 
 // Results of connected shaders at the current shading point, per thread.
 struct CachedResult {
   uint64_t epoch = 0;
-  std::vector<uint64_t, CacheLineAllocator<uint64_t>> words;
+  PerThreadVector<uint64_t> words;
 };
 thread_local std::unordered_map<const ShaderInstance*, CachedResult, std::hash<const ShaderInstance*>,
                                 std::equal_to<const ShaderInstance*>,

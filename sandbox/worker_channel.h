@@ -2,9 +2,9 @@
 // worker needs to start, its breadcrumbs, and one job slot per render thread, each holding
 // the sample positions of a job and then their results. The worker's shading threads are
 // fewer than the slots: thread t serves the slots t, t + threads, t + 2 threads, ..., so it
-// shades one slot's job while that slot's render thread on the host, woken, files the last
-// results and prepares the next. A fresh block is made for every worker the host starts, and its name is
-// removed from /dev/shm as soon as both sides have it mapped.
+// shades one slot's job while another slot's render thread on the host files its results
+// and makes its next job. A fresh block is made for every worker the host starts, and its
+// name is removed from /dev/shm as soon as both sides have it mapped.
 //
 // Rules (../shared/DEPS.md §6): no lock is ever taken in this block; wake-ups are futex
 // words that a dead peer cannot poison; the host bounds every wait with a deadline and
@@ -26,7 +26,7 @@ constexpr uint32_t kChannelProtocol = 1;
 constexpr int kMaxJobSamples = 8192;
 constexpr int kMaxBreadcrumbs = 1024;
 constexpr int kMaxQuarantined = 64;
-constexpr int kMaxSlots = 256;  // render threads
+constexpr int kMaxSlots = 2048;  // render threads: -threads is at most 1024, sampled on two each
 constexpr int kSampleFloats = 5;  // r g b a depth, as render::kSampleValues
 constexpr int32_t kChannelCorrupted = -2;  // `violation`: shader code overwrote the channel's header
 
@@ -100,8 +100,8 @@ struct JobSlot {
 
 static_assert(std::is_trivially_copyable_v<render::ViewOverrides> && std::is_trivially_copyable_v<render::RenderStatistics>,
               "the overrides and the counts cross processes as bytes");
-static_assert(std::is_standard_layout_v<SleeperWord> && std::atomic<uint32_t>::is_always_lock_free && std::atomic<uint64_t>::is_always_lock_free &&
-                  std::atomic<int32_t>::is_always_lock_free,
+static_assert(std::is_standard_layout_v<SleeperWord> && std::atomic<uint32_t>::is_always_lock_free &&
+                  std::atomic<uint64_t>::is_always_lock_free && std::atomic<int32_t>::is_always_lock_free,
               "the channel's atomics must work across processes");
 
 // Host and worker must come from one build: the sizes of the block's parts say so.

@@ -32,7 +32,7 @@ bool Renderer::culls(const SceneInstance& instance, const Vec3& normal, const Ve
 
 namespace {
 
-thread_local std::vector<ShadingFootprint, CacheLineAllocator<ShadingFootprint>> tFootprints;  // written per shading point
+thread_local PerThreadVector<ShadingFootprint> tFootprints;  // written per shading point
 
 // What the last ray traced from a state met, kept after its trace returns: shaders read
 // state->child->dist, point and normal then (mib_dielectric's absorption, for one), as in
