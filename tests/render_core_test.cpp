@@ -1,5 +1,6 @@
 // Camera rays, pixel filters and sample random numbers against closed forms; the progress
-// bar; the per-thread vectors that share no cache line with anything else.
+// bar; the per-thread vectors that share no cache line with anything else, and the large
+// buffers mapped for huge pages.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <thread>
 
 #include "base/cache_line_allocator.h"
+#include "base/huge_page_allocator.h"
 #include "render/camera_model.h"
 #include "render/pixel_filter.h"
 #include "render/progress_bar.h"
@@ -204,6 +206,27 @@ TEST(CacheLineAllocator, BlocksStartOnALineAndShareNoLineWithOtherAllocations) {
   PerThreadVector<int> scratch(5, 7);
   EXPECT_EQ(reinterpret_cast<uintptr_t>(scratch.data()) % kCacheLine, 0u);
   EXPECT_EQ(scratch[4], 7);
+}
+
+// Large blocks start on a huge-page boundary (so the kernel can back them with huge pages),
+// hold what is written to every byte, and go back whole; small ones come from the heap.
+TEST(HugePageAllocator, LargeBlocksAreMappedOnHugePageBoundariesAndSmallOnesAreNot) {
+  HugePageAllocator<float> floats;
+  constexpr size_t kLarge = (size_t(3) << 20) / sizeof(float) + 7;  // a little over 3 MB
+  float* large = floats.allocate(kLarge);
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(large) % HugePageAllocator<float>::kHugePage, 0u);
+  for (size_t i = 0; i < kLarge; ++i) large[i] = float(i % 1000);
+  EXPECT_EQ(large[kLarge - 1], float((kLarge - 1) % 1000));
+  floats.deallocate(large, kLarge);
+  float* small = floats.allocate(100);
+  small[99] = 1.5f;
+  EXPECT_EQ(small[99], 1.5f);
+  floats.deallocate(small, 100);
+  std::vector<float, HugePageAllocator<float>> lattice(kLarge, 0.0f);
+  lattice.erase(lattice.begin(), lattice.begin() + 1000);  // as LatticeRows drops rows
+  lattice.resize(2 * kLarge, 2.0f);                        // and grows into a new mapping
+  EXPECT_EQ(lattice.front(), 0.0f);
+  EXPECT_EQ(lattice.back(), 2.0f);
 }
 
 }  // namespace

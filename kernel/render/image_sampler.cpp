@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "base/cache_line_allocator.h"
+#include "base/huge_page_allocator.h"
 #include "render/sample_pattern.h"
 
 namespace sandray::render {
@@ -47,7 +48,7 @@ class LatticeRows {
  private:
   int width_;
   int base_ = 0, rows_ = 0;
-  std::vector<float> colors_;
+  std::vector<float, HugePageAllocator<float>> colors_;
   std::vector<uint8_t> states_;
 };
 
