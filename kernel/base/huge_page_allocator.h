@@ -32,7 +32,7 @@ struct HugePageAllocator {
     const auto base = reinterpret_cast<uintptr_t>(mapped);
     const uintptr_t start = (base + kHugePage - 1) / kHugePage * kHugePage;
     if (start > base) munmap(mapped, start - base);
-    if (const size_t tail = base + length + kHugePage - (start + length)) munmap(reinterpret_cast<void*>(start + length), tail);
+    if (start < base + kHugePage) munmap(reinterpret_cast<void*>(start + length), base + kHugePage - start);
     madvise(reinterpret_cast<void*>(start), length, MADV_HUGEPAGE);
     return reinterpret_cast<T*>(start);
   }
