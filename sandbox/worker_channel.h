@@ -1,9 +1,10 @@
 // The shared-memory block between the host and one sandbox worker incarnation: what the
-// worker needs to start, its breadcrumbs, and one job slot per render thread, each holding
-// the sample positions of a job and then their results. The worker's shading threads are
-// fewer than the slots: thread t serves the slots t, t + threads, t + 2 threads, ..., so it
-// shades one slot's job while another slot's render thread on the host files its results
-// and makes its next job. A fresh block is made for every worker the host starts, and its
+// worker needs to start, its breadcrumbs, and one job slot per render thread of the host. A
+// job is a band of pixel rows of the image: the worker samples, shades and filters it
+// (render::sampleWindowRows) and leaves its pixels in the slot. The worker's shading threads
+// are fewer than the slots: thread t serves the slots t, t + threads, t + 2 threads, ..., so
+// it renders one slot's band while another slot's render thread on the host files its
+// pixels and asks for its next band. A fresh block is made for every worker the host starts, and its
 // name is removed from /dev/shm as soon as both sides have it mapped.
 //
 // Rules (../shared/DEPS.md §6): no lock is ever taken in this block; wake-ups are futex
@@ -16,18 +17,19 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "render/image_sampler.h"
 #include "render/render_settings.h"
 #include "sandbox/futex_word.h"
 
 namespace sandray::sandbox {
 
 constexpr uint32_t kChannelMagic = 0x4b575253;  // "SRWK"
-constexpr uint32_t kChannelProtocol = 1;
-constexpr int kMaxJobSamples = 8192;
+constexpr uint32_t kChannelProtocol = 2;
+constexpr int kMaxJobPixels = 262144;  // a slot's pixels (its pages cost only once a band uses them)
 constexpr int kMaxBreadcrumbs = 1024;
 constexpr int kMaxQuarantined = 64;
 constexpr int kMaxSlots = 2048;  // render threads: -threads is at most 1024, sampled on two each
-constexpr int kSampleFloats = 5;  // r g b a depth, as render::kSampleValues
+constexpr int kPixelFloats = 5;  // r g b a and the depth
 constexpr int32_t kChannelCorrupted = -2;  // `violation`: shader code overwrote the channel's header
 
 enum class WorkerState : uint32_t {
@@ -58,6 +60,7 @@ struct WorkerChannel {
   char cameraInstance[512];
   char options[512];
   render::ViewOverrides overrides;  // what shading sees of the command line (state->options, the camera)
+  render::SamplingSettings sampling;  // the image's window, samples and filter
   int32_t verbosity;
   uint64_t addressSpaceLimit;  // bytes of address space the worker may add after start-up; 0: none
   uint64_t snapshotOffset, snapshotSize;    // the scene snapshot (.mi text), in this block
@@ -81,9 +84,10 @@ struct WorkerChannel {
   uint32_t shadingThreads;                // set by the host: 1..slotCount
 };
 
-// One render thread's jobs. The host writes a job's positions and count, increments
-// `request`, then rings the doorbell of the shading thread that serves the slot (in the slot
-// with that thread's number); the thread shades them and sets `response` to `request`.
+// One render thread's jobs. The host writes a job's rows, increments `request`, then rings
+// the doorbell of the shading thread that serves the slot (in the slot with that thread's
+// number); the thread renders the rows, counting its rows of samples in `progress`, writes
+// their pixels and sets `response` to `request`.
 struct JobSlot {
   std::atomic<uint32_t> request;
   SleeperWord response;
@@ -92,14 +96,15 @@ struct JobSlot {
   // The key of the breadcrumb of the code running for this slot's job now; 0: none. Stored
   // around every shader call: on a cache line of its own, away from the words the host spins on.
   alignas(64) std::atomic<uint64_t> running;
-  alignas(64) int32_t jobCount;
-  float xy[2 * kMaxJobSamples];
-  float values[kSampleFloats * kMaxJobSamples];
-  uint8_t answered[kMaxJobSamples];
+  std::atomic<uint32_t> progress;  // rows of samples done: the host's deadline starts again at each
+  alignas(64) int32_t firstRow, lastRow;  // the job: pixel rows [firstRow, lastRow) of the window
+  // The rows' pixels: r g b a of each, then the depth of each.
+  float pixels[kPixelFloats * kMaxJobPixels];
 };
 
-static_assert(std::is_trivially_copyable_v<render::ViewOverrides> && std::is_trivially_copyable_v<render::RenderStatistics>,
-              "the overrides and the counts cross processes as bytes");
+static_assert(std::is_trivially_copyable_v<render::ViewOverrides> && std::is_trivially_copyable_v<render::RenderStatistics> &&
+                  std::is_trivially_copyable_v<render::SamplingSettings>,
+              "the overrides, the sampling settings and the counts cross processes as bytes");
 static_assert(std::is_standard_layout_v<SleeperWord> && std::atomic<uint32_t>::is_always_lock_free &&
                   std::atomic<uint64_t>::is_always_lock_free && std::atomic<int32_t>::is_always_lock_free,
               "the channel's atomics must work across processes");

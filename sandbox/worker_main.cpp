@@ -1,7 +1,7 @@
 // sandray-worker: one sandboxed shading process, started by the renderer (worker_process.h)
 // with the name of its channel block. It maps the render scene, builds its BVHs, locks
 // itself down, reads the scene snapshot (loading the shader libraries), binds the shaders,
-// and then shades the sample positions of one job after another until told to stop.
+// and then renders one band of image rows after another until told to stop.
 #include <sys/mman.h>
 #include <sys/prctl.h>
 #include <signal.h>
@@ -152,25 +152,26 @@ bool runGeometryShaderOf(const std::string& instance, Session& session, std::str
   return true;
 }
 
-// Shades the job waiting in slot `slot` (its request is not yet answered).
-void shadeJob(WorkerChannel& channel, uint32_t slot, render::Renderer& renderer, const plugins::ShaderHost& shaders,
-              std::mutex& publishing) {
+// Renders the band of rows waiting in slot `slot` (its request is not yet answered).
+void renderJob(WorkerChannel& channel, uint32_t slot, const render::SamplingSettings& sampling,
+               render::Renderer& renderer, const plugins::ShaderHost& shaders, std::mutex& publishing) {
   tSlot = slot;
   JobSlot& job = jobSlot(channel, slot);
   const uint32_t request = job.request.load(std::memory_order_acquire);
-  int count = std::clamp(job.jobCount, 0, kMaxJobSamples);
-  // Shaded in this thread's own memory, then copied out at once: stores into the slot's
+  const int width = sampling.x1 - sampling.x0, rows = sampling.y1 - sampling.y0;
+  const int first = std::clamp(job.firstRow, 0, rows);
+  const int last = std::clamp(job.lastRow, first, std::min(rows, first + kMaxJobPixels / std::max(1, width)));
+  const size_t pixels = size_t(width) * (last - first);
+  // Rendered in this thread's own memory, then copied out at once: stores into the slot's
   // lines, which the host read last, would each wait for the line to come back from its
   // core, and shading would stall behind them (measured: one thread's render of the
   // benchmark scene 0.72 s before, 0.63 s after, 0.56 s in-process).
-  thread_local sandray::PerThreadVector<float> xy, values;
-  thread_local sandray::PerThreadVector<uint8_t> answered;
-  xy.assign(job.xy, job.xy + 2 * count);
-  values.resize(size_t(kSampleFloats) * count);
-  answered.resize(size_t(count));
-  renderer.shadeSamples(count, xy.data(), values.data(), answered.data());
-  std::memcpy(job.values, values.data(), values.size() * sizeof(float));
-  std::memcpy(job.answered, answered.data(), answered.size());
+  thread_local sandray::PerThreadVector<float> rgba, depth;
+  rgba.resize(4 * pixels);
+  depth.resize(pixels);
+  renderer.renderRows(sampling, first, last, rgba.data(), depth.data(), &job.progress);
+  std::memcpy(job.pixels, rgba.data(), rgba.size() * sizeof(float));
+  std::memcpy(job.pixels + rgba.size(), depth.data(), depth.size() * sizeof(float));
   {
     std::lock_guard<std::mutex> hold(publishing);
     channel.counters = renderer.shadingStatistics();
@@ -181,8 +182,8 @@ void shadeJob(WorkerChannel& channel, uint32_t slot, render::Renderer& renderer,
 
 // Shading thread `thread`: the jobs of its slots (thread, thread + threads, ...), taken in
 // turn, until the host asks to stop (or disappears).
-void serveSlots(WorkerChannel& channel, uint32_t thread, render::Renderer& renderer, const plugins::ShaderHost& shaders,
-                std::mutex& publishing) {
+void serveSlots(WorkerChannel& channel, uint32_t thread, const render::SamplingSettings& sampling,
+                render::Renderer& renderer, const plugins::ShaderHost& shaders, std::mutex& publishing) {
   render::Renderer::setThreadIndex(int(thread));
   std::vector<uint32_t> mine;
   for (uint32_t slot = thread; slot < channel.slotCount; slot += channel.shadingThreads) mine.push_back(slot);
@@ -198,7 +199,7 @@ void serveSlots(WorkerChannel& channel, uint32_t thread, render::Renderer& rende
       JobSlot& job = jobSlot(channel, mine[i]);
       if (job.request.load(std::memory_order_acquire) == job.response.value.load(std::memory_order_relaxed)) continue;
       if (channel.stop.load(std::memory_order_acquire)) return;
-      shadeJob(channel, mine[i], renderer, shaders, publishing);
+      renderJob(channel, mine[i], sampling, renderer, shaders, publishing);
       next = i + 1;
       served = true;
     }
@@ -318,13 +319,15 @@ int main(int argc, char** argv) {
     return setupFailed(channel, "the scene snapshot does not name its camera instance and options");
   channel.state.store(uint32_t(WorkerState::Ready), std::memory_order_release);
   wakeAll(channel.state);
-  // The shading threads, this one the first.
+  // The shading threads, this one the first. The image's settings are the host's, read once:
+  // shader code that scribbles over the channel cannot change them under a band.
+  const render::SamplingSettings sampling = channel.sampling;
   std::mutex publishing;
   std::vector<std::thread> threads;
   for (uint32_t thread = 1; thread < channel.shadingThreads; ++thread)
-    threads.emplace_back(serveSlots, std::ref(channel), thread, std::ref(renderer), std::cref(session.shaders()),
-                         std::ref(publishing));
-  serveSlots(channel, 0, renderer, session.shaders(), publishing);
+    threads.emplace_back(serveSlots, std::ref(channel), thread, std::cref(sampling), std::ref(renderer),
+                         std::cref(session.shaders()), std::ref(publishing));
+  serveSlots(channel, 0, sampling, renderer, session.shaders(), publishing);
   gStopping = true;
   for (std::thread& t : threads) t.join();
   for (const plugins::ShaderHost::NonFinite& n : session.shaders().takeNonFiniteResults())

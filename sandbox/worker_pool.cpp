@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -25,10 +27,11 @@ const char* const kSystemFolders[] = {"/lib", "/lib64", "/usr/lib", "/usr/lib64"
                                       "/etc/ld.so.cache", "/sys/devices/system/cpu",
                                       "/proc/self"};  // its own process only: Landlock resolves it to the worker's pid
 
-// One render's shading in a sandbox worker: one process with a shading thread per thread of
+// One render's image from a sandbox worker: one process with a shading thread per thread of
 // the render (measured against a process per thread: one BVH build and one start instead of
-// several, docs/benchmarks.md). Render thread k hands its jobs to slot k; the host has
-// kRenderThreadsPerShadingThread render threads per shading thread.
+// several, docs/benchmarks.md), which renders the image in bands of rows. Render thread k
+// hands its bands to slot k; the host has kRenderThreadsPerShadingThread render threads per
+// shading thread.
 class PooledShading final : public render::SandboxedShading {
  public:
   PooledShading(WorkerPool& pool, WorkerLaunch launch, int threads, int renderThreads, std::chrono::nanoseconds deadline,
@@ -44,25 +47,31 @@ class PooledShading final : public render::SandboxedShading {
     return ensureWorker(nullptr) != nullptr;
   }
 
-  bool sample(float x, float y, float values[]) override {
-    const float xy[2] = {x, y};
-    uint8_t answered = 0;
-    sampleMany(1, xy, values, &answered);
-    return answered != 0;
+  void render(const render::SamplingSettings& sampling, float* pixels, float* depth, int imageWidth,
+              render::ProgressBar* progress) override {
+    const int width = sampling.x1 - sampling.x0, rows = sampling.y1 - sampling.y0;
+    if (width <= 0 || rows <= 0) return;
+    const int height = bandHeight(sampling, launch_.shadingThreads);
+    const int bands = (rows + height - 1) / height;
+    // One band a task: a render thread waits for its band while the worker renders it.
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, bands, 1),
+        [&](const tbb::blocked_range<int>& range) {
+          const uint32_t slot = uint32_t(std::max(0, tbb::this_task_arena::current_thread_index())) % launch_.slots;
+          for (int b = range.begin(); b != range.end(); ++b) {
+            const int first = b * height, last = std::min(rows, first + height);
+            const size_t at = size_t(sampling.y0 + first) * imageWidth + sampling.x0;
+            WorkerProcess::RowsOut out;
+            out.rgba = pixels + 4 * at;
+            out.depth = depth ? depth + at : nullptr;
+            out.width = width;
+            out.rowStride = size_t(imageWidth);
+            renderBand(slot, first, last, out);
+            for (int r = first; progress && r < last; ++r) progress->advance();
+          }
+        },
+        tbb::simple_partitioner());
   }
-
-  void sampleMany(int count, const float* xy, float* values, uint8_t* answered) override {
-    int index = tbb::this_task_arena::current_thread_index();
-    const uint32_t slot = uint32_t(std::max(0, index)) % launch_.slots;
-    for (int done = 0; done < count;) {
-      int n = std::min(count - done, kMaxJobSamples);
-      shadeJob(slot, n, xy + 2 * done, values + size_t(kSampleFloats) * done, answered + done);
-      done += n;
-    }
-  }
-
-  // Each job costs a hand-over (two wake-ups): as many samples a job as a slot holds.
-  int preferredBatch() const override { return kMaxJobSamples; }
 
   bool finish(render::RenderStatistics& stats, Messages& messages) override {
     std::lock_guard<std::mutex> hold(lifecycle_);
@@ -117,7 +126,22 @@ class PooledShading final : public render::SandboxedShading {
     return nullptr;
   }
 
-  void shadeJob(uint32_t slot, int count, const float* xy, float* values, uint8_t* answered) {
+  // Rows of a band: enough bands for each shading thread to have many, since the last band
+  // of a render is shaded alone (measured on the benchmark scene, docs/benchmarks.md#sandbox:
+  // bands of 4 rows gave 1.02x in-process, 8 rows 1.03x, 16 rows 1.08x); when cells are
+  // refined, tall enough that the cell rows a band samples again beside it
+  // (sampleWindowRows) are a small part of it.
+  static constexpr int kBandsPerShadingThread = 128;
+  static int bandHeight(const render::SamplingSettings& s, uint32_t shadingThreads) {
+    const int width = s.x1 - s.x0, rows = s.y1 - s.y0;
+    int height = std::max(1, rows / int(kBandsPerShadingThread * shadingThreads));
+    const int minLevel = std::clamp(s.minLevel, render::kMinSampleLevel, render::kMaxSampleLevel);
+    if (minLevel != std::clamp(s.maxLevel, minLevel, render::kMaxSampleLevel) || minLevel < 0)
+      height = std::max(height, 16 << std::max(0, -minLevel));
+    return std::clamp(height, 1, kMaxJobPixels / std::max(1, width));
+  }
+
+  void renderBand(uint32_t slot, int first, int last, const WorkerProcess::RowsOut& out) {
     // A job lost with a worker is shaded again by the next one. The failures of a shader the
     // breadcrumbs name end in its quarantine after the second; failures nothing names (the
     // worker killed from outside) are retried a few times.
@@ -132,7 +156,7 @@ class PooledShading final : public render::SandboxedShading {
       bool blamed = false;
       uint64_t bad = 0;
       WorkerProcess::JobResult result =
-          worker->shade(slot, count, xy, values, answered, deadline_, messages_, failure, blamed, bad);
+          worker->renderRows(slot, first, last, out, deadline_, messages_, failure, blamed, bad);
       if (result == WorkerProcess::JobResult::Done) {
         badValues_ += bad;
         return;
@@ -148,8 +172,10 @@ class PooledShading final : public render::SandboxedShading {
     std::lock_guard<std::mutex> hold(lifecycle_);
     if (!failed_) messages_.error(Module::Sandbox, at_, "sandbox: a job failed in every attempt; the image cannot be completed");
     failed_ = true;
-    std::fill(values, values + size_t(kSampleFloats) * count, 0.0f);
-    std::fill(answered, answered + count, 0);
+    for (int r = 0; r < last - first; ++r) {
+      std::fill_n(out.rgba + 4 * out.rowStride * r, 4 * out.width, 0.0f);
+      if (out.depth) std::fill_n(out.depth + out.rowStride * r, out.width, 0.0f);
+    }
   }
 
   WorkerPool& pool_;
@@ -189,8 +215,15 @@ WorkerPool::WorkerPool(plugins::ShaderHost& shaders, plugins::LibraryRegistry& l
 WorkerPool::~WorkerPool() = default;
 
 std::unique_ptr<render::SandboxedShading> WorkerPool::begin(const render::SandboxedFrame& frame, Messages& messages) {
+  if (frame.sampling.x1 - frame.sampling.x0 > kMaxJobPixels) {
+    messages.error(Module::Sandbox, frame.at,
+                   "sandbox: an image window wider than " + std::to_string(kMaxJobPixels) +
+                       " pixels cannot be rendered in a worker; render it in narrower windows");
+    return nullptr;
+  }
   WorkerLaunch launch;
   describeScene(*frame.database, frame.textureFiles, messages.level(), launch);
+  launch.sampling = frame.sampling;
   launch.readableFolders += "/dev/shm/" + frame.arena->name() + "\n";  // the render scene itself, read-only
   launch.loadImageModule = !frame.textureFiles.empty();
   launch.arenaName = frame.arena->name();
@@ -200,7 +233,7 @@ std::unique_ptr<render::SandboxedShading> WorkerPool::begin(const render::Sandbo
   launch.overrides = frame.overrides;
   const double millions = double(frame.triangles) / 1e6;
   launch.setupTimeout = std::chrono::milliseconds(int64_t(1000 * (60 + 20 * millions)));
-  // A job is at most kMaxJobSamples eye rays with everything they spawn.
+  // A row of samples of a band is at most a row of cells of the image with everything they spawn.
   double jobSeconds = settings_.jobTimeoutSeconds > 0 ? settings_.jobTimeoutSeconds : 20 + 5 * millions;
   auto deadline = std::chrono::duration_cast<std::chrono::nanoseconds>(Seconds(jobSeconds));
   auto shading = std::make_unique<PooledShading>(*this, std::move(launch), std::max(1, frame.threads),

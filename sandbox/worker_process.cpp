@@ -129,6 +129,7 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   copyText(c.cameraInstance, launch.cameraInstance, sizeof c.cameraInstance);
   copyText(c.options, launch.options, sizeof c.options);
   c.overrides = launch.overrides;
+  c.sampling = launch.sampling;
   c.verbosity = launch.verbosity;
   c.addressSpaceLimit = launch.addressSpaceLimit;
   char* bytes = static_cast<char*>(block_);
@@ -230,20 +231,20 @@ bool WorkerProcess::awaitReady(std::chrono::milliseconds timeout, Messages& mess
   return true;
 }
 
-WorkerProcess::JobResult WorkerProcess::shade(uint32_t slot, int count, const float* xy, float* values,
-                                              uint8_t* answered, std::chrono::nanoseconds deadline,
-                                              Messages& messages, WorkerFailure& failure, bool& blamed,
-                                              uint64_t& badValues) {
+WorkerProcess::JobResult WorkerProcess::renderRows(uint32_t slot, int first, int last, const RowsOut& out,
+                                                   std::chrono::nanoseconds deadline, Messages& messages,
+                                                   WorkerFailure& failure, bool& blamed, uint64_t& badValues) {
   if (dead_ || slot >= slots_) return JobResult::Lost;
   WorkerChannel& c = *channel_;
   JobSlot& job = jobSlot(c, slot);
-  count = std::clamp(count, 0, kMaxJobSamples);
-  job.jobCount = count;
-  std::memcpy(job.xy, xy, sizeof(float) * 2 * size_t(count));
+  job.firstRow = first;
+  job.lastRow = last;
   const uint32_t number = ++sequence_[slot];
   job.request.store(number, std::memory_order_release);
   ringDoorbell(slot);
-  const auto until = std::chrono::steady_clock::now() + deadline;
+  // The deadline is for a row of samples: it starts again whenever the worker finishes one.
+  auto until = std::chrono::steady_clock::now() + deadline;
+  uint32_t rowsSeen = job.progress.load(std::memory_order_relaxed);
   // Only this thread writes the slot's request; the worker may write anything anywhere.
   auto corrupted = [&] {
     std::lock_guard<std::mutex> hold(lifecycle_);
@@ -259,9 +260,13 @@ WorkerProcess::JobResult WorkerProcess::shade(uint32_t slot, int count, const fl
     if (response == number) break;
     if (dead_) return JobResult::Lost;
     if (response != number - 1) return corrupted();
+    if (const uint32_t rows = job.progress.load(std::memory_order_relaxed); rows != rowsSeen) {
+      rowsSeen = rows;
+      until = std::chrono::steady_clock::now() + deadline;
+    }
     auto left = until - std::chrono::steady_clock::now();
-    // A short spin only: the job takes longer than a wake-up, and spinning here would take a
-    // core from the worker (measured: 0.315 s against 0.345 s for the benchmark's render).
+    // A short spin only: a band takes far longer than a wake-up, and spinning here would take
+    // a core from the worker.
     // Only a wait that ends unanswered looks at the worker's health: no system calls per job.
     if (left > std::chrono::nanoseconds(0) &&
         waitWhileEquals(job.response, response, std::min<std::chrono::nanoseconds>(left, std::chrono::milliseconds(20)),
@@ -288,14 +293,24 @@ WorkerProcess::JobResult WorkerProcess::shade(uint32_t slot, int count, const fl
     }
     drainMessages(messages, false);
   }
-  if (c.magic != kChannelMagic || c.protocol != kChannelProtocol || job.jobCount != count) return corrupted();
-  for (int k = 0; k < count; ++k) {
-    const float* v = job.values + size_t(k) * kSampleFloats;
-    bool finite = std::all_of(v, v + kSampleFloats, [](float f) { return std::isfinite(f); });
-    answered[k] = finite && job.answered[k] != 0;
-    for (int j = 0; j < kSampleFloats; ++j) values[size_t(k) * kSampleFloats + j] = finite ? v[j] : 0.0f;
-    if (!finite) ++badValues;
-  }
+  if (c.magic != kChannelMagic || c.protocol != kChannelProtocol || job.firstRow != first || job.lastRow != last)
+    return corrupted();
+  // Every value is checked: a pixel with a component that is not finite becomes black and transparent.
+  const size_t pixels = size_t(out.width) * (last - first);
+  const float* rgba = job.pixels;
+  const float* depth = job.pixels + 4 * pixels;
+  for (int r = 0; r < last - first; ++r)
+    for (int x = 0; x < out.width; ++x) {
+      const size_t k = size_t(r) * out.width + x, to = size_t(r) * out.rowStride + x;
+      const float* v = rgba + 4 * k;
+      const bool finite = std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]);
+      for (int j = 0; j < 4; ++j) out.rgba[4 * to + j] = finite ? v[j] : 0.0f;
+      badValues += finite ? 0 : 1;
+      if (!out.depth) continue;
+      const bool depthFinite = std::isfinite(depth[k]);
+      out.depth[to] = depthFinite ? depth[k] : 0.0f;
+      badValues += depthFinite ? 0 : 1;
+    }
   return JobResult::Done;
 }
 

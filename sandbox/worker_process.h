@@ -28,6 +28,7 @@ struct WorkerLaunch {
   uint64_t arenaRoot = 0;
   std::string cameraInstance, options;
   render::ViewOverrides overrides;
+  render::SamplingSettings sampling;  // the image the worker renders bands of
   int verbosity = 3;
   uint64_t addressSpaceLimit = 0;
   std::vector<std::string> quarantined;
@@ -56,12 +57,20 @@ class WorkerProcess {
     Failed,  // this call found the worker dead or stuck and buried it: `failure` says how
     Lost,    // the worker died of another slot's job (or is being buried): shade it again elsewhere
   };
-  // Shades `count` (at most kMaxJobSamples) positions in slot `slot`: kSampleFloats values
-  // and an answered flag each. `badValues` counts values that were not finite (replaced by
-  // 0, unanswered). `blamed` tells, for Failed, whether this slot's own job caused it.
-  JobResult shade(uint32_t slot, int count, const float* xy, float* values, uint8_t* answered,
-                  std::chrono::nanoseconds deadline, Messages& messages, WorkerFailure& failure, bool& blamed,
-                  uint64_t& badValues);
+  // Where a band's pixels go: row r of the band, pixel x at rgba[4 * (r * rowStride + x)]
+  // and depth[r * rowStride + x] (depth may be null).
+  struct RowsOut {
+    float* rgba = nullptr;
+    float* depth = nullptr;
+    int width = 0;          // pixels a row: the window's width
+    size_t rowStride = 0;   // pixels from one row to the next
+  };
+  // Has the worker render pixel rows [first, last) of the window in slot `slot` (at most
+  // kMaxJobPixels pixels) and puts them in `out`. `deadline` is for each row of samples.
+  // `badValues` counts values that were not finite (the pixel becomes 0). `blamed` tells,
+  // for Failed, whether this slot's own job caused it.
+  JobResult renderRows(uint32_t slot, int first, int last, const RowsOut& out, std::chrono::nanoseconds deadline,
+                       Messages& messages, WorkerFailure& failure, bool& blamed, uint64_t& badValues);
   // Asks the worker to exit, gives it a moment, then kills it. Reaps it either way.
   void stop(Messages& messages);
   // The worker's shading counts as it last published them.

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <tbb/task_arena.h>
@@ -190,27 +191,67 @@ TEST(ImageSampler, ImagesDoNotDependOnTheThreads) {
   EXPECT_EQ(a.count.load(), b.count.load());
 }
 
-// A source with a cost per call: it asks for batches of 300 positions and counts the calls.
-class BatchingSource : public FunctionSource {
- public:
-  using FunctionSource::FunctionSource;
-  int preferredBatch() const override { return 300; }
-  void sampleMany(int count, const float* xy, float* values, uint8_t* answered) override {
-    ++calls;
-    largest = std::max<int>(largest, count);
-    FunctionSource::sampleMany(count, xy, values, answered);
-  }
-  std::atomic<int> calls{0}, largest{0};
-};
+// Thin rings and the slanted edge: enough contrast at every scale for refinement to matter.
+float ringsAndEdge(float x, float y) {
+  const float r = std::hypot(x - 11.3f, y - 17.9f);
+  return 0.6f * edge(x, y) + (std::fmod(r, 2.7f) < 0.4f ? 0.4f : 0.0f);
+}
 
-TEST(ImageSampler, UniformSamplingBatchesRowsForASourceThatAsksAndGivesTheSameImage) {
-  FunctionSource rows(edge);
-  BatchingSource batches(edge);
-  // 32 x 32 pixels at level 1: 64 lattice points a row, so 4 rows (256 points) a call.
-  EXPECT_EQ(render(settings(1, 1), rows), render(settings(1, 1), batches));
-  EXPECT_EQ(batches.largest.load(), 256);
-  EXPECT_EQ(batches.calls.load(), 64 / 4);
-  EXPECT_EQ(batches.count.load(), rows.count.load());
+// The window rendered in bands of `height` rows by sampleWindowRows, into the same layout
+// as render(): rgba, then the depth image.
+std::vector<float> renderInBands(const SamplingSettings& s, SampleSource& source, int height, std::vector<float>& depth) {
+  std::vector<float> pixels(size_t(kSize) * kSize * 4, -1.0f);
+  depth.assign(size_t(kSize) * kSize, -1.0f);
+  const int width = s.x1 - s.x0, rows = s.y1 - s.y0;
+  for (int first = 0; first < rows; first += height) {
+    const int last = std::min(rows, first + height);
+    std::vector<float> rgba(size_t(width) * (last - first) * 4), z(size_t(width) * (last - first));
+    sampleWindowRows(s, source, first, last, rgba.data(), z.data());
+    for (int p = first; p < last; ++p) {
+      const size_t at = size_t(s.y0 + p) * kSize + s.x0, from = size_t(p - first) * width;
+      std::copy_n(&rgba[4 * from], 4 * width, &pixels[4 * at]);
+      std::copy_n(&z[from], width, &depth[at]);
+    }
+  }
+  return pixels;
+}
+
+TEST(ImageSampler, BandsRenderedApartGiveTheWholeImageBitForBit) {
+  struct Case {
+    int minLevel, maxLevel;
+    const char* filter;
+    float jitter, contrast;
+    int x0, y0, x1, y1;
+  };
+  const Case cases[] = {{0, 0, "box", 0, 0.1f, 0, 0, kSize, kSize},        {1, 1, "gauss", 0, 0.1f, 0, 0, kSize, kSize},
+                        {-2, 0, "mitchell", 1, 0.1f, 0, 0, kSize, kSize},  {-1, 2, "lanczos", 0, 0.05f, 0, 0, kSize, kSize},
+                        {-3, -1, "triangle", 0, 0.1f, 0, 0, kSize, kSize}, {-2, 1, "gauss", 1, 0.02f, 3, 5, 29, 30},
+                        {0, 3, "box", 0, 0.2f, 2, 1, 31, 27}};
+  for (const Case& c : cases) {
+    SamplingSettings s = settings(c.minLevel, c.maxLevel);
+    s.filter = PixelFilter::named(c.filter, nullptr);
+    s.jitter = c.jitter;
+    std::fill_n(s.contrast, 4, c.contrast);
+    s.x0 = c.x0, s.y0 = c.y0, s.x1 = c.x1, s.y1 = c.y1;
+    FunctionSource whole(ringsAndEdge);
+    std::vector<float> pixels(size_t(kSize) * kSize * 4, -1.0f), depth(size_t(kSize) * kSize, -1.0f);
+    tbb::task_arena arena(2);
+    arena.execute([&] { sampleImage(s, whole, pixels.data(), depth.data(), kSize, nullptr); });
+    for (int height : {1, 3, 7, 13}) {
+      SCOPED_TRACE(::testing::Message() << "samples " << c.minLevel << " " << c.maxLevel << ", " << c.filter
+                                        << ", bands of " << height << " rows");
+      FunctionSource bands(ringsAndEdge);
+      std::vector<float> bandDepth;
+      EXPECT_EQ(renderInBands(s, bands, height, bandDepth), pixels);
+      EXPECT_EQ(bandDepth, depth);
+      // Bands sample the rows their filter reaches and the cell rows beside them again,
+      // except when both are the band's own rows.
+      if (c.minLevel == c.maxLevel && c.minLevel >= 0 && std::string(c.filter) == "box")
+        EXPECT_EQ(bands.count.load(), whole.count.load());
+      else
+        EXPECT_GE(bands.count.load(), whole.count.load());
+    }
+  }
 }
 
 TEST(ImageSampler, OnlyTheWindowIsRendered) {

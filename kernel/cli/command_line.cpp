@@ -103,7 +103,7 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
       ("allow_system", po::bool_switch(&out.allowSystem), "let `system` commands in the scene run shell commands")
       ("sandbox", po::value<std::string>(&out.sandbox), "which shader libraries run in locked-down worker processes: off, untrusted (default: all but the base library, the installed ones and -trust ones) or all")
       ("trust", po::value<std::vector<std::string>>(&out.trusted)->composing(), "let this shader library run in the renderer process")
-      ("sandbox_timeout", po::value<double>(&out.sandboxTimeout), "seconds a sandbox worker may take for one job before it is killed (default: from the scene size)")
+      ("sandbox_timeout", po::value<double>(&out.sandboxTimeout), "seconds a sandbox worker may take for one row of samples of an image band before it is killed (default: from the scene size)")
       ("sandbox_memory", po::value<int>(&out.sandboxMemory), "megabytes of address space a sandbox worker may add once started (default 4096)")
       ("help", po::bool_switch(&out.help), "print this help")
       ("version", po::bool_switch(&out.version), "print sandray's version and the mental ray version it implements");

@@ -27,6 +27,10 @@ int log2Of(int power) {
 class LatticeRows {
  public:
   explicit LatticeRows(int width) : width_(width) {}
+  // An empty lattice starts at `row` instead of the window's first.
+  void startAt(int row) {
+    if (rows_ == 0) base_ = row;
+  }
   float* color(int i, int j) { return &colors_[(size_t(j - base_) * width_ + i) * kSampleValues]; }
   uint8_t& state(int i, int j) { return states_[size_t(j - base_) * width_ + i]; }
   void extendTo(int lastRow) {
@@ -77,24 +81,17 @@ class AdaptiveSampler {
     filterTaps(settings_.filter.height, tapsY_, firstTapY_);
     // A band is worked on at once: enough cell rows for the threads, few enough to keep
     // memory to a strip of the image. Even, so both halves of a band are the same size.
-    // Uniform sampling for a source that wants big batches hands out several rows a task:
-    // a taller band keeps as many tasks.
-    const int preferred = source_.preferredBatch();
-    int band = cell_ == 1 && preferred > 0 ? 128 : std::max(8, (64 + cell_ - 1) / cell_);
+    int band = std::max(8, (64 + cell_ - 1) / cell_);
     band += band & 1;
     int pixelRows = settings_.y1 - settings_.y0, nextPixelRow = 0;
     for (int cy0 = 0; cy0 < cellsY_; cy0 += band) {
       int cy1 = std::min(cellsY_, cy0 + band);
       lattice_.extendTo(cy1 * cell_);
       if (cell_ == 1) {
-        // Uniform sampling refines nothing, so rows share nothing: a source that wants big
-        // batches gets several rows at once (a sandbox worker: one job for them, not one
-        // each), but no more than leave sixteen tasks a band for the threads to balance.
-        // In-process a row a task balances best (measured).
-        const int perBatch = preferred > 0 ? std::clamp(preferred / std::max(1, windowX_), 1, band / 16) : 1;
-        tbb::parallel_for(0, (cy1 - cy0 + perBatch - 1) / perBatch, [&](int g) {
+        // Uniform sampling refines nothing, so rows share nothing: a row a task balances best (measured).
+        tbb::parallel_for(cy0, cy1, [&](int cy) {
           uint64_t taken = 0;
-          sampleUniformRows(cy0 + g * perBatch, std::min(cy1, cy0 + (g + 1) * perBatch), taken);
+          sampleUniformRows(cy, cy + 1, taken);
           samples_ += taken;
           source_.batchDone();
         });
@@ -115,7 +112,8 @@ class AdaptiveSampler {
       int readyRows = nextPixelRow;
       while (readyRows < pixelRows && lastRowFor(readyRows) <= finalRow) ++readyRows;
       tbb::parallel_for(nextPixelRow, readyRows, [&](int p) {
-        filterRow(p, pixels, depth, imageWidth);
+        const size_t first = size_t(settings_.y0 + p) * imageWidth + settings_.x0;
+        filterRow(p, pixels + 4 * first, depth ? depth + first : nullptr);
         if (progress) progress->advance();
       });
       nextPixelRow = readyRows;
@@ -123,6 +121,33 @@ class AdaptiveSampler {
       if (nextPixelRow < pixelRows) lattice_.dropBelow(std::min(firstRowFor(nextPixelRow), cy1 * cell_));
     }
     return samples_;
+  }
+
+  // Pixel rows [first, last) of the window, on this thread alone. A point's value depends on
+  // its own cell row, and a point on the edge between two cell rows on both: the cell rows
+  // sampled are those the rows' filter reads, and the neighbour of each edge row among them.
+  uint64_t runRows(int first, int last, float* rgba, float* depth) {
+    if (windowX_ == 0 || windowY_ == 0 || first >= last) return 0;
+    filterTaps(settings_.filter.width, tapsX_, firstTapX_);
+    filterTaps(settings_.filter.height, tapsY_, firstTapY_);
+    const int lo = firstRowFor(first), hi = lastRowFor(last - 1);
+    // Cells of one lattice step share no points that are not traced (`samples n n`).
+    const int cyLo = std::max(0, cell_ == 1 || lo % cell_ != 0 ? lo / cell_ : lo / cell_ - 1);
+    const int cyHi = std::min(cellsY_, hi / cell_ + 1);
+    lattice_.startAt(cyLo * cell_);
+    lattice_.extendTo(cyHi * cell_);
+    uint64_t taken = 0;
+    for (int cy = cyLo; cy < cyHi; ++cy) {
+      if (cell_ == 1)
+        sampleUniformRows(cy, cy + 1, taken);
+      else
+        sampleRow(cy, taken);
+      source_.batchDone();
+    }
+    const size_t width = size_t(settings_.x1 - settings_.x0);
+    for (int p = first; p < last; ++p)
+      filterRow(p, rgba + 4 * width * (p - first), depth ? depth + width * (p - first) : nullptr);
+    return taken;
   }
 
  private:
@@ -257,7 +282,8 @@ class AdaptiveSampler {
       }
   }
 
-  void filterRow(int p, float* pixels, float* depth, int imageWidth) {
+  // Pixel row p into `rgba` (4 floats a pixel of the window's row) and `depth` (1), if not null.
+  void filterRow(int p, float* rgba, float* depth) {
     int width = settings_.x1 - settings_.x0;
     for (int px = 0; px < width; ++px) {
       double sum[4] = {0, 0, 0, 0}, weights = 0;
@@ -274,11 +300,10 @@ class AdaptiveSampler {
           weights += w;
         }
       }
-      const size_t pixel = size_t(settings_.y0 + p) * imageWidth + settings_.x0 + px;
-      float* out = &pixels[pixel * 4];
+      float* out = rgba + 4 * size_t(px);
       const float* own = lattice_.color(px * side_ + side_ / 2, p * side_ + side_ / 2);
       for (int k = 0; k < 4; ++k) out[k] = std::fabs(weights) > 1e-12 ? static_cast<float>(sum[k] / weights) : own[k];
-      if (depth) depth[pixel] = nearestDepth(px, p);
+      if (depth) depth[px] = nearestDepth(px, p);
     }
   }
 
@@ -317,6 +342,12 @@ uint64_t sampleImage(const SamplingSettings& settings, SampleSource& source, flo
                      int imageWidth, ProgressBar* progress) {
   AdaptiveSampler sampler(settings, source);
   return sampler.run(pixels, depth, imageWidth, progress);
+}
+
+uint64_t sampleWindowRows(const SamplingSettings& settings, SampleSource& source, int first, int last, float* rgba,
+                          float* depth) {
+  AdaptiveSampler sampler(settings, source);
+  return sampler.runRows(first, last, rgba, depth);
 }
 
 }  // namespace sandray::render

@@ -47,9 +47,6 @@ class SampleSource {
   // `answered` 1 or 0 each. The default calls sample() for each; a source may trace them
   // together.
   virtual void sampleMany(int count, const float* xy, float* values, uint8_t* answered);
-  // About how many positions one sampleMany call should bring, for sources with a cost per
-  // call (a sandbox worker's hand-over); 0: a row of cells at a time.
-  virtual int preferredBatch() const { return 0; }
   // Called on a render thread after each row of cells it sampled.
   virtual void batchDone() {}
 };
@@ -60,5 +57,15 @@ class SampleSource {
 // once per pixel row; it may be null.
 uint64_t sampleImage(const SamplingSettings& settings, SampleSource& source, float* pixels, float* depth,
                      int imageWidth, ProgressBar* progress);
+
+// Pixel rows [first, last) of the window (0: its first row) as sampleImage renders them, on
+// the calling thread alone: `rgba` gets 4 floats and `depth` (when not null) 1 float for each
+// pixel of those rows of the window, row after row. The same lattice points are sampled, so
+// bands rendered apart give the image sampleImage gives. A band samples the cell rows its
+// filter reaches and, above and below, the cell row that shares their edge, so bands cost
+// more samples than the whole image would: none more for `samples n n` (n >= 0) and a filter
+// one pixel tall. Returns the number of samples taken.
+uint64_t sampleWindowRows(const SamplingSettings& settings, SampleSource& source, int first, int last, float* rgba,
+                          float* depth);
 
 }  // namespace sandray::render

@@ -116,7 +116,21 @@ bool Renderer::eyeSample(const Ray& ray, RTCRayHit& rh, float x, float y, float 
   return answered;
 }
 
+namespace {
+// A sandbox worker's band: counted row by row, for the host's deadline.
+thread_local std::atomic<uint32_t>* tRowsDone = nullptr;
+}  // namespace
+
+uint64_t Renderer::renderRows(const SamplingSettings& sampling, int first, int last, float* rgba, float* depth,
+                              std::atomic<uint32_t>* rowsDone) {
+  tRowsDone = rowsDone;
+  const uint64_t taken = sampleWindowRows(sampling, *this, first, last, rgba, depth);
+  tRowsDone = nullptr;
+  return taken;
+}
+
 void Renderer::batchDone() {
+  if (tRowsDone) tRowsDone->fetch_add(1, std::memory_order_relaxed);
   {
     std::lock_guard<std::mutex> hold(statsLock_);
     stats_.eyeRays += tCounters.eyeRays;
@@ -399,6 +413,7 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
     frame.cameraInstance = cameraInstance.element.name;
     frame.options = options.element.name;
     frame.overrides = overrides_;
+    frame.sampling = sampling;
     frame.threads = threads;
     frame.renderThreads = arena.max_concurrency();
     frame.triangles = stats_.triangles;
@@ -414,9 +429,12 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   ProgressBar progress(std::max(0, cs.windowYh - cs.windowYl), messages.level() >= 3 && isatty(fileno(stderr)));
   eyeCamera_ = &cameraModel_;
   auto renderStart = std::chrono::steady_clock::now();
-  SampleSource& source = sandboxed ? static_cast<SampleSource&>(*sandboxed) : *this;
   arena.execute([&] {
-    sampleImage(sampling, source, image_.pixels.data(), wantDepth ? depth_.pixels.data() : nullptr, image_.width, &progress);
+    float* depth = wantDepth ? depth_.pixels.data() : nullptr;
+    if (sandboxed)
+      sandboxed->render(sampling, image_.pixels.data(), depth, image_.width, &progress);
+    else
+      sampleImage(sampling, *this, image_.pixels.data(), depth, image_.width, &progress);
   });
   eyeCamera_ = nullptr;
   progress.finish();

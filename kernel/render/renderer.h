@@ -7,6 +7,7 @@
 // shaders); secondary rays under the trace depths; textures. Volumes are still to come.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <mutex>
 #include <map>
@@ -67,11 +68,11 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   bool attachScene(const std::string& arenaName, uint64_t rootHandle, Messages& messages);
   bool prepareWorker(const db::Database& db, const db::StoredElement& cameraInstance, const db::StoredElement& options,
                      Messages& messages);
-  // Then: what the eye sees at `count` raster positions, as for the image sampler.
-  void shadeSamples(int count, const float* xy, float* values, uint8_t* answered) {
-    sampleMany(count, xy, values, answered);
-    batchDone();
-  }
+  // Then: pixel rows [first, last) of the window `sampling` describes, as sampleWindowRows
+  // renders them (rgba and depth), on the calling thread. `rowsDone` is incremented after
+  // each row of samples.
+  uint64_t renderRows(const SamplingSettings& sampling, int first, int last, float* rgba, float* depth,
+                      std::atomic<uint32_t>* rowsDone);
   // The counts of the shading done so far, by all threads (for the host's statistics).
   RenderStatistics shadingStatistics() {
     std::lock_guard<std::mutex> hold(statsLock_);

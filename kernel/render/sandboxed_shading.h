@@ -1,7 +1,8 @@
 // The seam between the renderer and the sandbox (sandbox/): when a render reaches a shader
 // of a sandboxed library, the renderer compiles the scene into its shared arena as usual,
-// then asks a SandboxEngine for a SandboxedShading and samples the image through it; the
-// engine's worker processes trace and shade, the renderer filters and writes the image.
+// then asks a SandboxEngine for a SandboxedShading, which has the engine's worker processes
+// render the image in bands of rows (sample, trace, shade and filter: sampleWindowRows);
+// the renderer writes the image.
 #pragma once
 
 #include <map>
@@ -17,8 +18,8 @@
 namespace sandray::render {
 
 // A sandboxed render runs this many render threads for each shading thread of its worker:
-// while the worker shades one render thread's job, another files its results and makes its
-// next job, so the worker seldom waits for the host (measured: docs/benchmarks.md).
+// while the worker renders one render thread's band, the next band waits in another's slot,
+// so the worker does not wait for the host between bands.
 constexpr int kRenderThreadsPerShadingThread = 2;
 
 // What the workers of one render need to know.
@@ -27,6 +28,7 @@ struct SandboxedFrame {
   const SceneArena* arena = nullptr;       // the compiled render scene
   std::string cameraInstance, options;     // the render statement's names
   RenderOverrides overrides;
+  SamplingSettings sampling;  // the window, samples and filter of the image
   int threads = 1;          // the render's threads (-threads): the worker's shading threads
   int renderThreads = 1;    // the host's threads sampling the image: kRenderThreadsPerShadingThread as many
   size_t triangles = 0;     // the scene's size, for the default job deadline
@@ -34,9 +36,15 @@ struct SandboxedFrame {
   std::map<db::Tag, std::string> textureFiles;  // image texture elements: the files they resolved to
 };
 
-// A sample source whose samples come from sandbox workers. Called from the render threads.
-class SandboxedShading : public SampleSource {
+// One render's image, rendered by sandbox workers.
+class SandboxedShading {
  public:
+  virtual ~SandboxedShading() = default;
+  // The image sampleImage(sampling, ...) would render, from bands the workers render,
+  // into `pixels` and `depth` as sampleImage's. On the calling TBB arena; `progress` (may be
+  // null) advances by each band's rows.
+  virtual void render(const SamplingSettings& sampling, float* pixels, float* depth, int imageWidth,
+                      ProgressBar* progress) = 0;
   // After the pixel loop: adds the workers' counts and what went wrong to `stats`, reports
   // failures. False when the image could not be completed (the render then fails).
   virtual bool finish(RenderStatistics& stats, Messages& messages) = 0;
