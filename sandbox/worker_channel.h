@@ -105,6 +105,8 @@ struct JobSlot {
 static_assert(std::is_trivially_copyable_v<render::ViewOverrides> && std::is_trivially_copyable_v<render::RenderStatistics> &&
                   std::is_trivially_copyable_v<render::SamplingSettings>,
               "the overrides, the sampling settings and the counts cross processes as bytes");
+static_assert(std::is_trivially_default_constructible_v<JobSlot>,
+              "making a slot in the fresh (zero) block must not touch its pixel pages");
 static_assert(std::is_standard_layout_v<SleeperWord> && std::atomic<uint32_t>::is_always_lock_free &&
                   std::atomic<uint64_t>::is_always_lock_free && std::atomic<int32_t>::is_always_lock_free,
               "the channel's atomics must work across processes");

@@ -115,7 +115,9 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   WorkerChannel& c = *channel_;
   c.slotCount = slots_;
   c.shadingThreads = shadingThreads_;
-  for (uint32_t i = 0; i < slots_; ++i) new (&jobSlot(c, i)) JobSlot();
+  // The block is fresh from ftruncate, all zero: the slots' words start at 0 as they are,
+  // and their pixel arrays stay untouched pages until a band is written there.
+  for (uint32_t i = 0; i < slots_; ++i) new (&jobSlot(c, i)) JobSlot;
   c.failedSlot.store(-1);
   c.magic = kChannelMagic;
   c.protocol = kChannelProtocol;
