@@ -84,7 +84,7 @@ class PooledShading final : public render::SandboxedShading {
     total.badSamples += badValues_;
     addShadingCounts(stats, total);
     for (const WorkerFailure& f : failures_)
-      messages.warning(Module::Sandbox, at_, "sandbox: a worker failed: " + f.describe() + "; its jobs were shaded again");
+      messages.warning(Module::Sandbox, at_, "sandbox: a worker failed: " + f.describe() + "; its bands were rendered again");
     for (const std::string& shader : quarantinedNow_)
       messages.warning(Module::Sandbox, at_,
                        "sandbox: shader \"" + shader +
@@ -127,14 +127,16 @@ class PooledShading final : public render::SandboxedShading {
   }
 
   // Rows of a band: enough bands for each shading thread to have many, since the last band
-  // of a render is shaded alone (measured on the benchmark scene, docs/benchmarks.md#sandbox:
-  // bands of 4 rows gave 1.02x in-process, 8 rows 1.03x, 16 rows 1.08x); when cells are
-  // refined, tall enough that the cell rows a band samples again beside it
-  // (sampleWindowRows) are a small part of it.
-  static constexpr int kBandsPerShadingThread = 128;
+  // of a render is rendered alone (the benchmark scene's render phase, docs/benchmarks.md#sandbox:
+  // bands of 4 rows 1.02x-1.05x in-process, 8 rows 1.03x-1.07x, 16 rows 1.07x-1.08x); when
+  // cells are refined, tall enough that the cell rows a band samples again beside it
+  // (sampleWindowRows) are a small part of it. And no band of fewer than kMinBandPixels
+  // pixels, whose hand-over would cost more than its rendering (a small image).
+  static constexpr int kBandsPerShadingThread = 128, kMinBandPixels = 4096;
   static int bandHeight(const render::SamplingSettings& s, uint32_t shadingThreads) {
     const int width = s.x1 - s.x0, rows = s.y1 - s.y0;
-    int height = std::max(1, rows / int(kBandsPerShadingThread * shadingThreads));
+    int height = std::max({1, rows / int(kBandsPerShadingThread * shadingThreads),
+                           (kMinBandPixels + width - 1) / std::max(1, width)});
     const int minLevel = std::clamp(s.minLevel, render::kMinSampleLevel, render::kMaxSampleLevel);
     if (minLevel != std::clamp(s.maxLevel, minLevel, render::kMaxSampleLevel) || minLevel < 0)
       height = std::max(height, 16 << std::max(0, -minLevel));
@@ -142,9 +144,9 @@ class PooledShading final : public render::SandboxedShading {
   }
 
   void renderBand(uint32_t slot, int first, int last, const WorkerProcess::RowsOut& out) {
-    // A job lost with a worker is shaded again by the next one. The failures of a shader the
-    // breadcrumbs name end in its quarantine after the second; failures nothing names (the
-    // worker killed from outside) are retried a few times.
+    // A band lost with a worker is rendered again by the next one. The failures of a shader
+    // the breadcrumbs name end in its quarantine after the second; failures nothing names
+    // (the worker killed from outside) are retried a few times.
     for (int attempt = 0, lost = 0; attempt < 8 && lost < 64; ++attempt) {
       std::shared_ptr<WorkerProcess> worker;
       {
@@ -166,11 +168,11 @@ class PooledShading final : public render::SandboxedShading {
         failures_.push_back(failure);
         if (pool_.recordFailure(failure)) quarantinedNow_.push_back(failure.shader);
       }
-      if (!blamed && ++lost < 64) --attempt;  // another slot's failure: not this job's
+      if (!blamed && ++lost < 64) --attempt;  // another slot's failure: not this band's
       ensureWorker(worker.get());
     }
     std::lock_guard<std::mutex> hold(lifecycle_);
-    if (!failed_) messages_.error(Module::Sandbox, at_, "sandbox: a job failed in every attempt; the image cannot be completed");
+    if (!failed_) messages_.error(Module::Sandbox, at_, "sandbox: a band of the image failed in every attempt; the image cannot be completed");
     failed_ = true;
     for (int r = 0; r < last - first; ++r) {
       std::fill_n(out.rgba + 4 * out.rowStride * r, 4 * out.width, 0.0f);

@@ -131,7 +131,7 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   copyText(c.cameraInstance, launch.cameraInstance, sizeof c.cameraInstance);
   copyText(c.options, launch.options, sizeof c.options);
   c.overrides = launch.overrides;
-  c.sampling = launch.sampling;
+  c.sampling = sampling_ = launch.sampling;
   c.verbosity = launch.verbosity;
   c.addressSpaceLimit = launch.addressSpaceLimit;
   char* bytes = static_cast<char*>(block_);
@@ -244,9 +244,13 @@ WorkerProcess::JobResult WorkerProcess::renderRows(uint32_t slot, int first, int
   const uint32_t number = ++sequence_[slot];
   job.request.store(number, std::memory_order_release);
   ringDoorbell(slot);
-  // The deadline is for a row of samples: it starts again whenever the worker finishes one.
+  // The deadline is for a row of samples: it starts again whenever the worker says it
+  // finished one, but no more often than the band has rows of samples, so a worker that
+  // forges its count cannot make the host wait for ever.
   auto until = std::chrono::steady_clock::now() + deadline;
   uint32_t rowsSeen = job.progress.load(std::memory_order_relaxed);
+  const int side = 1 << std::clamp(sampling_.maxLevel, 0, render::kMaxSampleLevel);
+  int restartsLeft = (last - first + 4 + 2 * int(std::ceil(sampling_.filter.height))) * side;
   // Only this thread writes the slot's request; the worker may write anything anywhere.
   auto corrupted = [&] {
     std::lock_guard<std::mutex> hold(lifecycle_);
@@ -262,8 +266,9 @@ WorkerProcess::JobResult WorkerProcess::renderRows(uint32_t slot, int first, int
     if (response == number) break;
     if (dead_) return JobResult::Lost;
     if (response != number - 1) return corrupted();
-    if (const uint32_t rows = job.progress.load(std::memory_order_relaxed); rows != rowsSeen) {
+    if (const uint32_t rows = job.progress.load(std::memory_order_relaxed); rows != rowsSeen && restartsLeft > 0) {
       rowsSeen = rows;
+      --restartsLeft;
       until = std::chrono::steady_clock::now() + deadline;
     }
     auto left = until - std::chrono::steady_clock::now();

@@ -107,6 +107,7 @@ class WorkerProcess {
   size_t blockSize_ = 0;
   WorkerChannel* channel_ = nullptr;
   uint32_t slots_ = 0, shadingThreads_ = 1;
+  render::SamplingSettings sampling_;  // the image's, as the host gave it (the block's copy may be scribbled on)
   uint64_t resultOffset_ = 0, resultCapacity_ = 0;  // the geometry result area, as the host laid it out
   std::vector<uint32_t> sequence_;     // per slot: the last job's number
   std::vector<Breadcrumb> knownCode_;  // copied when the worker was ready: what it may run

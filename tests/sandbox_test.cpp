@@ -116,13 +116,14 @@ class Workspace {
     posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     EXPECT_EQ(posix_spawn(&run.pid, argv[0], &actions, nullptr, argv.data(), envp.data()), 0);
     posix_spawn_file_actions_destroy(&actions);
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    // Generous: the stress test renders 200 times in one run, some 100 s under ASan on a loaded machine.
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(300);
     while (waitpid(run.pid, &run.status, WNOHANG) == 0) {
       if (whileRunning) whileRunning(run.pid);
       if (std::chrono::steady_clock::now() > until) {
         kill(run.pid, SIGKILL);
         waitpid(run.pid, &run.status, 0);
-        ADD_FAILURE() << "sandray did not finish " << scene << " in 120 s";
+        ADD_FAILURE() << "sandray did not finish " << scene << " in 300 s";
         break;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(whileRunning ? 1 : 10));

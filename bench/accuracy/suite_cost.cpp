@@ -44,8 +44,9 @@ void sandboxCost(BenchContext& bench) {
   std::vector<std::string> rows;
   bench.summary("### Sandbox cost (bench_shaders' Lambert grid, two threads; in-process against `-sandbox all`, "
                 "alternating, median of at least 5 runs)\n");
-  bench.summary("A worker's job is whole rows of samples, up to 8,192 samples: the first four rows vary the "
-                "resolution at 100,352 triangles, the others the triangles at 640 x 360.\n");
+  bench.summary("A worker's job is a band of rows, which it samples, shades and filters (1/128 of a thread's share "
+                "of the rows): the first four rows vary the resolution at 100,352 triangles, the others the triangles "
+                "at 640 x 360.\n");
   bench.summary("| pixels | triangles | in-process wall s | sandboxed wall s | wall ratio | in-process render s | "
                 "sandboxed render s | render ratio |\n| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
   auto measure = [&](const std::string& axis, int cells, int width, int height) {
