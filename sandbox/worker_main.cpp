@@ -4,6 +4,7 @@
 // and then renders one band of image rows after another until told to stop.
 #include <sys/mman.h>
 #include <sys/prctl.h>
+#include <sys/syscall.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -246,7 +247,9 @@ int main(int argc, char** argv) {
       [](int status, void*) {
         if (gStopping) return;
         blameThisThread();
-        if (gChannel->shadingThreads > 1) _exit(status);
+        // The system call itself: ASan's _exit, called from a shading thread inside shader
+        // code, fails one of its own checks and aborts instead of exiting with the status.
+        if (gChannel->shadingThreads > 1) syscall(SYS_exit_group, status);
       },
       nullptr);
   if (!inBlock(channel.snapshotOffset, channel.snapshotSize) || !inBlock(channel.readableOffset, channel.readableSize))
