@@ -58,7 +58,7 @@ unset logscale y
 set logscale x
 set key top right
 set ylabel 'sandboxed / in-process'
-set xlabel 'pixels, 100,352 triangles (a job: whole rows, up to 8,192 samples)'
+set xlabel 'pixels, 100,352 triangles (a job: a band of rows, sampled, shaded and filtered)'
 plot dir.'/sandbox.csv' using 2:(keep(6, 'resolution')) title 'total wall time' lw 2, \
      '' using 2:(keep(9, 'resolution')) title 'render phase' lw 2
 set xlabel 'triangles, 640 x 360'
