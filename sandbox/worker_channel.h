@@ -4,8 +4,8 @@
 // (render::sampleWindowRows) and leaves its pixels in the slot. The worker's shading threads
 // are fewer than the slots: thread t serves the slots t, t + threads, t + 2 threads, ..., so
 // it renders one slot's band while another slot's render thread on the host files its
-// pixels and asks for its next band. A fresh block is made for every worker the host starts, and its
-// name is removed from /dev/shm as soon as both sides have it mapped.
+// pixels and asks for its next band. A fresh block is made for every worker the host
+// starts, and its name is removed from /dev/shm as soon as both sides have it mapped.
 //
 // Rules (../shared/DEPS.md §6): no lock is ever taken in this block; wake-ups are futex
 // words that a dead peer cannot poison; the host bounds every wait with a deadline and

@@ -30,7 +30,7 @@ struct SandboxedFrame {
   RenderOverrides overrides;
   SamplingSettings sampling;  // the window, samples and filter of the image
   int threads = 1;          // the render's threads (-threads): the worker's shading threads
-  int renderThreads = 1;    // the host's threads sampling the image: kRenderThreadsPerShadingThread as many
+  int renderThreads = 1;    // the host's threads asking for bands: kRenderThreadsPerShadingThread as many
   size_t triangles = 0;     // the scene's size, for the default job deadline
   SourceLocation at;        // the render statement
   std::map<db::Tag, std::string> textureFiles;  // image texture elements: the files they resolved to
