@@ -61,6 +61,7 @@ struct WorkerChannel {
   char options[512];
   render::ViewOverrides overrides;  // what shading sees of the command line (state->options, the camera)
   render::SamplingSettings sampling;  // the image's window, samples and filter
+  uint32_t wantDepth;                 // 1: the bands' depths too
   int32_t verbosity;
   uint64_t addressSpaceLimit;  // bytes of address space the worker may add after start-up; 0: none
   uint64_t snapshotOffset, snapshotSize;    // the scene snapshot (.mi text), in this block
@@ -98,7 +99,7 @@ struct JobSlot {
   alignas(64) std::atomic<uint64_t> running;
   std::atomic<uint32_t> progress;  // rows of samples done: the host's deadline starts again at each
   alignas(64) int32_t firstRow, lastRow;  // the job: pixel rows [firstRow, lastRow) of the window
-  // The rows' pixels: r g b a of each, then the depth of each.
+  // The rows' pixels: r g b a of each, then (with wantDepth) the depth of each.
   float pixels[kPixelFloats * kMaxJobPixels];
 };
 

@@ -154,7 +154,7 @@ bool runGeometryShaderOf(const std::string& instance, Session& session, std::str
 }
 
 // Renders the band of rows waiting in slot `slot` (its request is not yet answered).
-void renderJob(WorkerChannel& channel, uint32_t slot, const render::SamplingSettings& sampling,
+void renderJob(WorkerChannel& channel, uint32_t slot, const render::SamplingSettings& sampling, bool wantDepth,
                render::Renderer& renderer, const plugins::ShaderHost& shaders, std::mutex& publishing) {
   tSlot = slot;
   JobSlot& job = jobSlot(channel, slot);
@@ -169,10 +169,10 @@ void renderJob(WorkerChannel& channel, uint32_t slot, const render::SamplingSett
   // benchmark scene 0.72 s before, 0.63 s after, 0.56 s in-process).
   thread_local sandray::PerThreadVector<float> rgba, depth;
   rgba.resize(4 * pixels);
-  depth.resize(pixels);
-  renderer.renderRows(sampling, first, last, rgba.data(), depth.data(), &job.progress);
+  depth.resize(wantDepth ? pixels : 0);
+  renderer.renderRows(sampling, first, last, rgba.data(), wantDepth ? depth.data() : nullptr, &job.progress);
   std::memcpy(job.pixels, rgba.data(), rgba.size() * sizeof(float));
-  std::memcpy(job.pixels + rgba.size(), depth.data(), depth.size() * sizeof(float));
+  if (!depth.empty()) std::memcpy(job.pixels + rgba.size(), depth.data(), depth.size() * sizeof(float));
   {
     std::lock_guard<std::mutex> hold(publishing);
     channel.counters = renderer.shadingStatistics();
@@ -183,7 +183,7 @@ void renderJob(WorkerChannel& channel, uint32_t slot, const render::SamplingSett
 
 // Shading thread `thread`: the jobs of its slots (thread, thread + threads, ...), taken in
 // turn, until the host asks to stop (or disappears).
-void serveSlots(WorkerChannel& channel, uint32_t thread, const render::SamplingSettings& sampling,
+void serveSlots(WorkerChannel& channel, uint32_t thread, const render::SamplingSettings& sampling, bool wantDepth,
                 render::Renderer& renderer, const plugins::ShaderHost& shaders, std::mutex& publishing) {
   render::Renderer::setThreadIndex(int(thread));
   std::vector<uint32_t> mine;
@@ -200,7 +200,7 @@ void serveSlots(WorkerChannel& channel, uint32_t thread, const render::SamplingS
       JobSlot& job = jobSlot(channel, mine[i]);
       if (job.request.load(std::memory_order_acquire) == job.response.value.load(std::memory_order_relaxed)) continue;
       if (channel.stop.load(std::memory_order_acquire)) return;
-      renderJob(channel, mine[i], sampling, renderer, shaders, publishing);
+      renderJob(channel, mine[i], sampling, wantDepth, renderer, shaders, publishing);
       next = i + 1;
       served = true;
     }
@@ -325,12 +325,13 @@ int main(int argc, char** argv) {
   // The shading threads, this one the first. The image's settings are the host's, read once:
   // shader code that scribbles over the channel cannot change them under a band.
   const render::SamplingSettings sampling = channel.sampling;
+  const bool wantDepth = channel.wantDepth != 0;
   std::mutex publishing;
   std::vector<std::thread> threads;
   for (uint32_t thread = 1; thread < channel.shadingThreads; ++thread)
-    threads.emplace_back(serveSlots, std::ref(channel), thread, std::cref(sampling), std::ref(renderer),
+    threads.emplace_back(serveSlots, std::ref(channel), thread, std::cref(sampling), wantDepth, std::ref(renderer),
                          std::cref(session.shaders()), std::ref(publishing));
-  serveSlots(channel, 0, sampling, renderer, session.shaders(), publishing);
+  serveSlots(channel, 0, sampling, wantDepth, renderer, session.shaders(), publishing);
   gStopping = true;
   for (std::thread& t : threads) t.join();
   for (const plugins::ShaderHost::NonFinite& n : session.shaders().takeNonFiniteResults())

@@ -47,8 +47,8 @@ class PooledShading final : public render::SandboxedShading {
     return ensureWorker(nullptr) != nullptr;
   }
 
-  void render(const render::SamplingSettings& sampling, float* pixels, float* depth, int imageWidth,
-              render::ProgressBar* progress) override {
+  void render(float* pixels, float* depth, int imageWidth, render::ProgressBar* progress) override {
+    const render::SamplingSettings& sampling = launch_.sampling;
     const int width = sampling.x1 - sampling.x0, rows = sampling.y1 - sampling.y0;
     if (width <= 0 || rows <= 0) return;
     const int height = bandHeight(sampling, launch_.shadingThreads);
@@ -226,6 +226,7 @@ std::unique_ptr<render::SandboxedShading> WorkerPool::begin(const render::Sandbo
   WorkerLaunch launch;
   describeScene(*frame.database, frame.textureFiles, messages.level(), launch);
   launch.sampling = frame.sampling;
+  launch.wantDepth = frame.wantDepth;
   launch.readableFolders += "/dev/shm/" + frame.arena->name() + "\n";  // the render scene itself, read-only
   launch.loadImageModule = !frame.textureFiles.empty();
   launch.arenaName = frame.arena->name();

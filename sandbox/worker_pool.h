@@ -1,8 +1,8 @@
 // The sandbox engine: for each render that reaches a sandboxed library, one worker process
-// with a shading thread per thread of the render, each serving the job slots of two render
-// threads. It supervises the worker: one that crashes, exits, hangs past the job deadline or
-// breaks the policy is reaped, a new one starts, and the jobs that were in flight are shaded
-// again. The shader the breadcrumb names is quarantined after its second failure in the
+// with a shading thread per thread of the render, each rendering the bands of rows that two
+// render threads ask for. It supervises the worker: one that crashes, exits, hangs past the
+// deadline or breaks the policy is reaped, a new one starts, and the bands that were in
+// flight are rendered again. The shader the breadcrumb names is quarantined after its second failure in the
 // session (the error shader runs instead, and the image is marked degraded). Failures are
 // listed when the render finishes.
 #pragma once

@@ -132,6 +132,7 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   copyText(c.options, launch.options, sizeof c.options);
   c.overrides = launch.overrides;
   c.sampling = sampling_ = launch.sampling;
+  c.wantDepth = launch.wantDepth ? 1 : 0;
   c.verbosity = launch.verbosity;
   c.addressSpaceLimit = launch.addressSpaceLimit;
   char* bytes = static_cast<char*>(block_);

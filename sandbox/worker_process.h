@@ -29,6 +29,7 @@ struct WorkerLaunch {
   std::string cameraInstance, options;
   render::ViewOverrides overrides;
   render::SamplingSettings sampling;  // the image the worker renders bands of
+  bool wantDepth = false;             // and whether with their depths
   int verbosity = 3;
   uint64_t addressSpaceLimit = 0;
   std::vector<std::string> quarantined;

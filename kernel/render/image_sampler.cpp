@@ -73,12 +73,12 @@ class AdaptiveSampler {
     cellsY_ = (windowY_ + cell_ - 1) / cell_;
     nx_ = cellsX_ * cell_ + 1;
     lattice_ = LatticeRows(nx_);
+    filterTaps(settings_.filter.width, tapsX_, firstTapX_);
+    filterTaps(settings_.filter.height, tapsY_, firstTapY_);
   }
 
   uint64_t run(float* pixels, float* depth, int imageWidth, ProgressBar* progress) {
     if (windowX_ == 0 || windowY_ == 0) return 0;
-    filterTaps(settings_.filter.width, tapsX_, firstTapX_);
-    filterTaps(settings_.filter.height, tapsY_, firstTapY_);
     // A band is worked on at once: enough cell rows for the threads, few enough to keep
     // memory to a strip of the image. Even, so both halves of a band are the same size.
     int band = std::max(8, (64 + cell_ - 1) / cell_);
@@ -128,8 +128,6 @@ class AdaptiveSampler {
   // sampled are those the rows' filter reads, and the neighbour of each edge row among them.
   uint64_t runRows(int first, int last, float* rgba, float* depth) {
     if (windowX_ == 0 || windowY_ == 0 || first >= last) return 0;
-    filterTaps(settings_.filter.width, tapsX_, firstTapX_);
-    filterTaps(settings_.filter.height, tapsY_, firstTapY_);
     const int lo = firstRowFor(first), hi = lastRowFor(last - 1);
     // Cells of one lattice step share no points that are not traced (`samples n n`).
     const int cyLo = std::max(0, cell_ == 1 || lo % cell_ != 0 ? lo / cell_ : lo / cell_ - 1);

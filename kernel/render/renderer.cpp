@@ -414,6 +414,7 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
     frame.options = options.element.name;
     frame.overrides = overrides_;
     frame.sampling = sampling;
+    frame.wantDepth = wantDepth;
     frame.threads = threads;
     frame.renderThreads = arena.max_concurrency();
     frame.triangles = stats_.triangles;
@@ -432,7 +433,7 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   arena.execute([&] {
     float* depth = wantDepth ? depth_.pixels.data() : nullptr;
     if (sandboxed)
-      sandboxed->render(sampling, image_.pixels.data(), depth, image_.width, &progress);
+      sandboxed->render(image_.pixels.data(), depth, image_.width, &progress);
     else
       sampleImage(sampling, *this, image_.pixels.data(), depth, image_.width, &progress);
   });

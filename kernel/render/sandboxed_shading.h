@@ -29,6 +29,7 @@ struct SandboxedFrame {
   std::string cameraInstance, options;     // the render statement's names
   RenderOverrides overrides;
   SamplingSettings sampling;  // the window, samples and filter of the image
+  bool wantDepth = false;     // an output wants the depth: the workers render it too
   int threads = 1;          // the render's threads (-threads): the worker's shading threads
   int renderThreads = 1;    // the host's threads asking for bands: kRenderThreadsPerShadingThread as many
   size_t triangles = 0;     // the scene's size, for the default job deadline
@@ -40,11 +41,10 @@ struct SandboxedFrame {
 class SandboxedShading {
  public:
   virtual ~SandboxedShading() = default;
-  // The image sampleImage(sampling, ...) would render, from bands the workers render,
-  // into `pixels` and `depth` as sampleImage's. On the calling TBB arena; `progress` (may be
-  // null) advances by each band's rows.
-  virtual void render(const SamplingSettings& sampling, float* pixels, float* depth, int imageWidth,
-                      ProgressBar* progress) = 0;
+  // The image sampleImage would render with the frame's settings, from bands the workers
+  // render, into `pixels` and (with the frame's wantDepth) `depth` as sampleImage's. On the
+  // calling TBB arena; `progress` (may be null) advances by each band's rows.
+  virtual void render(float* pixels, float* depth, int imageWidth, ProgressBar* progress) = 0;
   // After the pixel loop: adds the workers' counts and what went wrong to `stats`, reports
   // failures. False when the image could not be completed (the render then fails).
   virtual bool finish(RenderStatistics& stats, Messages& messages) = 0;
