@@ -120,6 +120,8 @@ gtest_discover_tests(sandray_sandbox_parts_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(sandray_sandbox_tests sandbox_test.cpp)
 target_link_libraries(sandray_sandbox_tests PRIVATE OpenImageIO::OpenImageIO sandray::warnings GTest::gtest_main)
+# The channel's layout (sandbox/worker_channel.h), which one hostile shader is told.
+target_include_directories(sandray_sandbox_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/kernel)
 add_dependencies(sandray_sandbox_tests sandray sandray-worker hostile_shaders)
 target_compile_definitions(sandray_sandbox_tests PRIVATE
   SANDRAY_EXECUTABLE="$<TARGET_FILE:sandray>"

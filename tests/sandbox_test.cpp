@@ -17,6 +17,8 @@
 
 #include <OpenImageIO/imagebuf.h>
 
+#include "sandbox/worker_channel.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -193,9 +195,15 @@ TEST_P(HostileShader, TheRenderCompletesAndReportsIt) {
   ASSERT_EQ(listen(listener, 4), 0);
   socklen_t length = sizeof address;
   getsockname(listener, reinterpret_cast<sockaddr*>(&address), &length);
-  std::string target = c.shader == "h_read_home"   ? secret.string()
-                       : c.shader == "h_connect"   ? std::to_string(ntohs(address.sin_port))
-                                                   : created.string();
+  // The forger is told the channel's layout, as an attacker with the same build would know it.
+  namespace sb = sandray::sandbox;
+  const std::string layout = std::to_string(sb::kChannelHeaderBytes) + " " + std::to_string(sb::kSlotBytes) + " " +
+                             std::to_string(offsetof(sb::JobSlot, progress)) + " " +
+                             std::to_string(offsetof(sb::WorkerChannel, slotCount));
+  std::string target = c.shader == "h_read_home"        ? secret.string()
+                       : c.shader == "h_connect"        ? std::to_string(ntohs(address.sin_port))
+                       : c.shader == "h_forge_progress" ? layout
+                                                        : created.string();
 
   RenderRun clean = w.render(w.scene("h_clean"), target);
   RenderRun hostile = w.render(w.scene(c.shader), target);
@@ -251,7 +259,7 @@ TEST_P(HostileShader, TheRenderCompletesAndReportsIt) {
 INSTANTIATE_TEST_SUITE_P(Sandbox, HostileShader, ::testing::ValuesIn(hostileCases()),
                          [](const ::testing::TestParamInfo<Case>& info) { return info.param.shader; });
 
-TEST(Sandbox, EveryHostileShaderHasACase) { EXPECT_EQ(hostileCases().size(), 17u); }
+TEST(Sandbox, EveryHostileShaderHasACase) { EXPECT_EQ(hostileCases().size(), 18u); }
 
 TEST(Sandbox, TrustedLibrariesShadeInProcessAndNoWorkerStarts) {
   Workspace w;

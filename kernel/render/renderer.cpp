@@ -6,11 +6,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -404,7 +406,15 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   }
   // Every sample is keyed by its position: the image does not depend on the number of threads.
   const int threads = threads_ > 0 ? threads_ : tbb::this_task_arena::max_concurrency();
-  tbb::task_arena arena(sandboxedRender ? threads * kRenderThreadsPerShadingThread : threads);
+  // TBB gives an arena no more threads than the machine's concurrency unless told otherwise
+  // (it warns and ignores the rest): `-threads` beyond the cores is the user's to ask for, but
+  // a sandboxed render's second render thread per shading thread comes only where cores allow
+  // (measured, docs/benchmarks.md#sandbox: slower when the host's threads outnumber the cores).
+  const int allowed = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  std::optional<tbb::global_control> asked;
+  if (threads > allowed) asked.emplace(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  tbb::task_arena arena(sandboxedRender ? std::max(threads, std::min(threads * kRenderThreadsPerShadingThread, allowed))
+                                        : threads);
   std::unique_ptr<SandboxedShading> sandboxed;
   if (sandboxedRender) {
     SandboxedFrame frame;

@@ -17,9 +17,9 @@
 
 namespace sandray::render {
 
-// A sandboxed render runs this many render threads for each shading thread of its worker:
-// while the worker renders one render thread's band, the next band waits in another's slot,
-// so the worker does not wait for the host between bands.
+// A sandboxed render runs this many render threads for each shading thread of its worker, as
+// far as the machine's concurrency allows: while the worker renders one render thread's band,
+// the next band waits in another's slot, so the worker does not wait for the host between bands.
 constexpr int kRenderThreadsPerShadingThread = 2;
 
 // What the workers of one render need to know.
@@ -31,7 +31,7 @@ struct SandboxedFrame {
   SamplingSettings sampling;  // the window, samples and filter of the image
   bool wantDepth = false;     // an output wants the depth: the workers render it too
   int threads = 1;          // the render's threads (-threads): the worker's shading threads
-  int renderThreads = 1;    // the host's threads asking for bands: kRenderThreadsPerShadingThread as many
+  int renderThreads = 1;    // the host's threads asking for bands: up to kRenderThreadsPerShadingThread as many
   size_t triangles = 0;     // the scene's size, for the default job deadline
   SourceLocation at;        // the render statement
   std::map<db::Tag, std::string> textureFiles;  // image texture elements: the files they resolved to

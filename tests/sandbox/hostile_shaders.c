@@ -173,6 +173,32 @@ HOSTILE(h_scribble) {
   return hit ? succeeded(result) : refused(result);
 }
 
+/* Hangs, and from its channel's layout (SANDRAY_HOSTILE_TARGET: the header's bytes, a slot's
+ * bytes, the offsets of a slot's progress word and of the header's slot count) keeps counting
+ * rows of samples done in every slot, so that the host's deadline keeps starting again. */
+HOSTILE(h_forge_progress) {
+  unsigned long header = 0, slotBytes = 0, progress = 0, slotCount = 0, slots = 0, from = 0, to = 0;
+  if (sscanf(target(), "%lu %lu %lu %lu", &header, &slotBytes, &progress, &slotCount) != 4) return refused(result);
+  FILE* maps = fopen("/proc/self/maps", "r");
+  if (!maps) return refused(result);
+  char line[512];
+  while (fgets(line, sizeof line, maps)) {
+    char perms[8];
+    if (strstr(line, "/sandray-worker-") && sscanf(line, "%lx-%lx %7s", &from, &to, perms) == 3 && perms[1] == 'w')
+      break;
+    from = to = 0;
+  }
+  fclose(maps);
+  if (from == 0 || header > to - from) return refused(result);
+  slots = *(const uint32_t*)(from + slotCount);
+  if (header + slots * slotBytes > to - from) return refused(result);
+  for (;;) {
+    for (unsigned long s = 0; s < slots; ++s)
+      __atomic_fetch_add((uint32_t*)(from + header + s * slotBytes + progress), 1, __ATOMIC_RELEASE);
+    usleep(5000);
+  }
+}
+
 HOSTILE(h_nan) {
   result->r = result->g = result->b = result->a = nanf("");
   return miTRUE;
