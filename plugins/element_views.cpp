@@ -1,6 +1,7 @@
 #include "element_views.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 
@@ -160,18 +161,43 @@ void fillInstance(const db::Database& db, const mi::Element& e, miInstance& inst
   if (const mi::Statement* tag = find(e, "tag")) inst.label = static_cast<miUint>(integer(tag, 0, 0));
 }
 
+std::atomic<uint64_t> nextViewsId{1};
+
+// Each thread's views of late: shaders ask for the same few instances at every sample (the
+// space conversions), and taking the lock for each made the render threads queue behind one
+// another (measured on bench/scenes/aa.mi: 17% of its render time in pthread_mutex_lock).
+struct RecentView {
+  uint64_t owner = 0;  // ElementViews::id_
+  db::Tag tag = 0;
+  uint64_t version = 0;
+  void* bytes = nullptr;
+  int type = 0;
+};
+constexpr db::Tag kRecentViews = 8;
+thread_local RecentView tRecentViews[kRecentViews];
+
 }  // namespace
 
+ElementViews::ElementViews(const db::Database& db) : db_(db), id_(nextViewsId.fetch_add(1)) {}
+
+// The database does not change while shaders run, so it is read without the lock; only the views are guarded.
 void* ElementViews::access(db::Tag tag, int* sceneType) {
-  std::lock_guard<std::recursive_mutex> guard(lock_);
   if (const std::string* s = db_.stringOf(tag)) {
     if (sceneType) *sceneType = miSCENE_STRING;
     return const_cast<char*>(s->c_str());
   }
   const db::StoredElement* se = db_.get(tag);
   if (!se) return nullptr;
+  // A view is replaced only when its element's version changes, and versions never repeat.
+  RecentView& recent = tRecentViews[tag % kRecentViews];
+  if (recent.owner == id_ && recent.tag == tag && recent.version == se->version) {
+    if (sceneType) *sceneType = recent.type;
+    return recent.bytes;
+  }
+  std::lock_guard<std::recursive_mutex> guard(lock_);
   auto it = views_.find(tag);
   if (it != views_.end() && it->second.version == se->version) {
+    recent = {id_, tag, se->version, it->second.bytes.data(), it->second.type};
     if (sceneType) *sceneType = it->second.type;
     return it->second.bytes.data();
   }
@@ -202,6 +228,7 @@ void* ElementViews::access(db::Tag tag, int* sceneType) {
   }
   if (sceneType) *sceneType = v.type;
   View& stored = views_[tag] = std::move(v);
+  recent = {id_, tag, stored.version, stored.bytes.data(), stored.type};
   return stored.bytes.data();
 }
 

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <thread>
 
+#include "plugins/element_views.h"
 #include "shader.h"
 #include "test_support.h"
 
@@ -408,6 +410,46 @@ TEST(PluginHost, OptionsAndLightViewsCarryTheStatements) {
   EXPECT_FLOAT_EQ(l->primitive.rectangle.edge_v.y, 1.0f);
   EXPECT_EQ(l->samples_u, 4);
   EXPECT_EQ(l->samples_v, 5);
+}
+
+// Threads keep the views they read of late: a view must still follow its element's changes.
+TEST(PluginHost, AViewFollowsItsElementAcrossChangesAndThreads) {
+  SceneRun r(withLibraryPath());
+  r.text(preamble() + "object \"o\" end object\n"
+                      "instance \"i\" \"o\" transform 1 0 0 0  0 1 0 0  0 0 1 0  2 0 0 1 end instance\n");
+  auto& views = r.session->shaders().views();
+  const db::Tag tag = r.db().find("i")->tag;
+  int type = 0;
+  const auto* first = static_cast<const miInstance*>(views.access(tag, &type));
+  ASSERT_TRUE(first);
+  EXPECT_EQ(type, miSCENE_INSTANCE);
+  EXPECT_FLOAT_EQ(first->tf.global_to_local[12], 2.0f);
+  EXPECT_EQ(views.access(tag, nullptr), first);  // the same view while the element stays
+  const void* seen[2] = {nullptr, nullptr};
+  std::thread a([&] { seen[0] = views.access(tag, nullptr); }), b([&] { seen[1] = views.access(tag, nullptr); });
+  a.join();
+  b.join();
+  EXPECT_EQ(seen[0], first);
+  EXPECT_EQ(seen[1], first);
+  r.text("instance \"i\" \"o\" transform 1 0 0 0  0 1 0 0  0 0 1 0  5 0 0 1 end instance\n");
+  const auto* changed = static_cast<const miInstance*>(views.access(tag, &type));
+  ASSERT_TRUE(changed);
+  EXPECT_FLOAT_EQ(changed->tf.global_to_local[12], 5.0f);
+  // Another session's views of the same tag are its own, whatever this thread read before.
+  SceneRun other(withLibraryPath());
+  other.text(preamble() + "object \"o\" end object\n"
+                          "instance \"i\" \"o\" transform 1 0 0 0  0 1 0 0  0 0 1 0  7 0 0 1 end instance\n");
+  ASSERT_EQ(other.db().find("i")->tag, tag);
+  const auto* theirs = static_cast<const miInstance*>(other.session->shaders().views().access(tag, nullptr));
+  ASSERT_TRUE(theirs);
+  EXPECT_FLOAT_EQ(theirs->tf.global_to_local[12], 7.0f);
+  EXPECT_FLOAT_EQ(static_cast<const miInstance*>(views.access(tag, nullptr))->tf.global_to_local[12], 5.0f);
+  // Two sets of views over one database give their own views (either may be gone before the other).
+  plugins::ElementViews one(r.db()), two(r.db());
+  const void* ofOne = one.access(tag, nullptr);
+  const void* ofTwo = two.access(tag, nullptr);
+  EXPECT_NE(ofOne, ofTwo);
+  EXPECT_FLOAT_EQ(static_cast<const miInstance*>(ofTwo)->tf.global_to_local[12], 5.0f);
 }
 
 TEST(PluginHost, RenderTimeServicesOutsideARenderSaySo) {
