@@ -17,6 +17,12 @@ namespace {
 // A point's state: not yet known, traced, or interpolated by a cell of size 2^(s - kInterpolated).
 constexpr uint8_t kEmpty = 0, kTraced = 1, kInterpolated = 2;
 
+// Values onto the end of `v` (push_back is cheaper than inserting a list at the end: measured).
+template <typename V, typename... T>
+void append(V& v, T... values) {
+  (v.push_back(values), ...);
+}
+
 int log2Of(int power) {
   int l = 0;
   while ((1 << l) < power) ++l;
@@ -181,8 +187,8 @@ class AdaptiveSampler {
         x += (sampleRandom(i, j, 0, 0) - 0.5f) * jitterScale;
         y += (sampleRandom(i, j, 0, 1) - 0.5f) * jitterScale;
       }
-      todo.insert(todo.end(), {i, j});
-      xy.insert(xy.end(), {x, y});
+      append(todo, i, j);
+      append(xy, x, y);
     }
     int count = int(todo.size() / 2);
     if (count == 0) return;
@@ -207,7 +213,7 @@ class AdaptiveSampler {
     thread_local PerThreadVector<int> batch;
     batch.clear();
     for (int j = cy0; j < std::min(cy1, windowY_); ++j)
-      for (int i = 0; i < windowX_; ++i) batch.insert(batch.end(), {i, j});
+      for (int i = 0; i < windowX_; ++i) append(batch, i, j);
     if (!batch.empty()) trace(batch.data(), batch.size() / 2, taken);
   }
 
@@ -217,7 +223,7 @@ class AdaptiveSampler {
     thread_local PerThreadVector<int> batch;
     batch.clear();
     int j0 = cy * cell_;
-    for (int cx = 0; cx <= cellsX_; ++cx) batch.insert(batch.end(), {cx * cell_, j0, cx * cell_, j0 + cell_});
+    for (int cx = 0; cx <= cellsX_; ++cx) append(batch, cx * cell_, j0, cx * cell_, j0 + cell_);
     trace(batch.data(), batch.size() / 2, taken);
     refineRow(j0, taken);
   }
@@ -239,7 +245,7 @@ class AdaptiveSampler {
   void refineRow(int j0, uint64_t& taken) {
     thread_local PerThreadVector<int> cells, split, batch;
     cells.clear();
-    for (int cx = 0; cx < cellsX_; ++cx) cells.insert(cells.end(), {cx * cell_, j0});
+    for (int cx = 0; cx < cellsX_; ++cx) append(cells, cx * cell_, j0);
     for (int s = cell_; !cells.empty(); s /= 2) {
       split.clear();
       batch.clear();
@@ -247,8 +253,8 @@ class AdaptiveSampler {
       for (size_t k = 0; k < cells.size(); k += 2) {
         int i0 = cells[k], c0 = cells[k + 1];
         if (s > tracedStep_ && differs(i0, c0, s)) {
-          batch.insert(batch.end(), {i0 + h, c0, i0, c0 + h, i0 + h, c0 + h, i0 + s, c0 + h, i0 + h, c0 + s});
-          for (int q = 0; q < 4; ++q) split.insert(split.end(), {i0 + (q & 1) * h, c0 + (q >> 1) * h});
+          append(batch, i0 + h, c0, i0, c0 + h, i0 + h, c0 + h, i0 + s, c0 + h, i0 + h, c0 + s);
+          for (int q = 0; q < 4; ++q) append(split, i0 + (q & 1) * h, c0 + (q >> 1) * h);
         } else {
           fill(i0, c0, s);
         }
