@@ -85,9 +85,15 @@ class AdaptiveSampler {
 
   uint64_t run(float* pixels, float* depth, int imageWidth, ProgressBar* progress) {
     if (windowX_ == 0 || windowY_ == 0) return 0;
-    // A band is worked on at once: enough cell rows for the threads, few enough to keep
-    // memory to a strip of the image. Even, so both halves of a band are the same size.
-    int band = std::max(8, (64 + cell_ - 1) / cell_);
+    // A band is worked on at once. Each ends in a wait for the slowest thread, so it is tall:
+    // 512 lattice rows where the lattice takes no more than kBandBytes (bench/scenes/aa.mi,
+    // median of 7: 64 rows 0.146 s, 128 rows 0.139 s, 512 rows 0.134 s with `samples 1 3`;
+    // 0.057 s to 0.049 s with `samples 0 2`), and at least 64 rows. Memory stays a strip of the
+    // image. Even, so both halves of a band are the same size.
+    constexpr size_t kBandBytes = size_t(32) << 20;
+    const size_t rowBytes = size_t(nx_) * (kSampleValues * sizeof(float) + 1);
+    const int rows = int(std::clamp<size_t>(kBandBytes / rowBytes, 64, 512));
+    int band = std::max(8, (rows + cell_ - 1) / cell_);
     band += band & 1;
     int pixelRows = settings_.y1 - settings_.y0, nextPixelRow = 0;
     for (int cy0 = 0; cy0 < cellsY_; cy0 += band) {
@@ -289,18 +295,20 @@ class AdaptiveSampler {
   // Pixel row p into `rgba` (4 floats a pixel of the window's row) and `depth` (1), if not null.
   void filterRow(int p, float* rgba, float* depth) {
     int width = settings_.x1 - settings_.x0;
+    const int taps = int(tapsX_.size());
     for (int px = 0; px < width; ++px) {
       double sum[4] = {0, 0, 0, 0}, weights = 0;
+      // The taps that fall inside the window, found once for the pixel's column.
+      const int i0 = px * side_ + firstTapX_;
+      const int txLo = std::max(0, -i0), txHi = std::min(taps, windowX_ - i0);
       for (size_t ty = 0; ty < tapsY_.size(); ++ty) {
         int j = p * side_ + firstTapY_ + int(ty);
         if (j < 0 || j >= windowY_ || tapsY_[ty] == 0) continue;
-        for (size_t tx = 0; tx < tapsX_.size(); ++tx) {
-          int i = px * side_ + firstTapX_ + int(tx);
-          if (i < 0 || i >= windowX_) continue;
-          float w = tapsY_[ty] * tapsX_[tx];
+        const float* row = lattice_.color(i0 + txLo, j);
+        for (int tx = txLo; tx < txHi; ++tx, row += kSampleValues) {
+          float w = tapsY_[ty] * tapsX_[size_t(tx)];
           if (w == 0) continue;
-          const float* c = lattice_.color(i, j);
-          for (int k = 0; k < 4; ++k) sum[k] += double(w) * c[k];
+          for (int k = 0; k < 4; ++k) sum[k] += double(w) * row[k];
           weights += w;
         }
       }
