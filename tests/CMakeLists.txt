@@ -57,6 +57,19 @@ target_compile_definitions(sandray_tests PRIVATE
 add_dependencies(sandray_tests base)
 gtest_discover_tests(sandray_tests DISCOVERY_TIMEOUT 60)
 
+# The image sampler reads no lattice value it did not write: its sources alone, under valgrind
+# (which cannot run under the sanitizers, nor run OpenImageIO's dependencies).
+find_program(VALGRIND valgrind)
+if(VALGRIND AND NOT SANDRAY_SANITIZE AND NOT SANDRAY_FUZZ)
+  add_executable(image_sampler_reads_check image_sampler_reads_check.cpp ${PROJECT_SOURCE_DIR}/kernel/render/image_sampler.cpp
+                 ${PROJECT_SOURCE_DIR}/kernel/render/pixel_filter.cpp ${PROJECT_SOURCE_DIR}/kernel/render/sample_pattern.cpp
+                 ${PROJECT_SOURCE_DIR}/kernel/render/progress_bar.cpp)
+  target_include_directories(image_sampler_reads_check PRIVATE ${PROJECT_SOURCE_DIR}/kernel)
+  target_link_libraries(image_sampler_reads_check PRIVATE TBB::tbb sandray::warnings)
+  add_test(NAME ImageSampler.ReadsNoValueItDidNotWrite
+           COMMAND ${VALGRIND} -q --error-exitcode=9 $<TARGET_FILE:image_sampler_reads_check>)
+endif()
+
 # Tests that need OpenImageIO (image output, the renderer) live in their own binary:
 # OpenImageIO costs 0.3 s to load, which every discovered test process would pay.
 add_executable(sandray_render_tests image_writer_test.cpp renderer_test.cpp render_cases_test.cpp scene_arena_test.cpp

@@ -29,6 +29,20 @@ int log2Of(int power) {
   return l;
 }
 
+// Huge pages whose floats are not zeroed when the lattice grows: every point is traced or
+// interpolated before anything reads it, and zeroing them first cost 8% of an adaptive render
+// (bench/scenes/aa.mi, `samples 1 3`: 0.133 s to 0.122 s, median of 7).
+template <class T>
+struct UninitializedHugePages : HugePageAllocator<T> {
+  UninitializedHugePages() = default;
+  template <class U>
+  UninitializedHugePages(const UninitializedHugePages<U>&) {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+};
+
 // Rows [base, base + rows) of the window's lattice.
 class LatticeRows {
  public:
@@ -43,7 +57,7 @@ class LatticeRows {
     int rows = lastRow - base_ + 1;
     if (rows <= rows_) return;
     rows_ = rows;
-    colors_.resize(size_t(rows_) * width_ * kSampleValues, 0.0f);
+    colors_.resize(size_t(rows_) * width_ * kSampleValues);
     states_.resize(size_t(rows_) * width_, kEmpty);
   }
   void dropBelow(int row) {
@@ -58,7 +72,7 @@ class LatticeRows {
  private:
   int width_;
   int base_ = 0, rows_ = 0;
-  std::vector<float, HugePageAllocator<float>> colors_;
+  std::vector<float, UninitializedHugePages<float>> colors_;  // written before read: not zeroed
   std::vector<uint8_t> states_;
 };
 
