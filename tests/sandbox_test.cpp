@@ -17,8 +17,6 @@
 
 #include <OpenImageIO/imagebuf.h>
 
-#include "sandbox/worker_channel.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -30,6 +28,8 @@
 #include <map>
 #include <set>
 #include <thread>
+
+#include "sandbox/worker_channel.h"
 
 namespace {
 
