@@ -100,13 +100,14 @@ class AdaptiveSampler {
   uint64_t run(float* pixels, float* depth, int imageWidth, ProgressBar* progress) {
     if (windowX_ == 0 || windowY_ == 0) return 0;
     // A band is worked on at once. Each ends in a wait for the slowest thread, so it is tall:
-    // 512 lattice rows where the lattice takes no more than kBandBytes (bench/scenes/aa.mi,
-    // median of 7: 64 rows 0.146 s, 128 rows 0.139 s, 512 rows 0.134 s with `samples 1 3`;
-    // 0.057 s to 0.049 s with `samples 0 2`), and at least 64 rows. Memory stays a strip of the
-    // image. Even, so both halves of a band are the same size.
+    // up to 512 lattice rows where the lattice takes no more than kBandBytes (bench/scenes/aa.mi,
+    // median of 7: 64 rows 0.146 s, 128 rows 0.139 s, 256 rows 0.137 s, 512 rows 0.134 s with
+    // `samples 1 3`; 0.057 s to 0.049 s with `samples 0 2`), at least 64 rows, and no more than
+    // an eighth of the window, whose progress is shown band by band. Memory stays a strip of
+    // the image. Even, so both halves of a band are the same size.
     constexpr size_t kBandBytes = size_t(32) << 20;
     const size_t rowBytes = size_t(nx_) * (kSampleValues * sizeof(float) + 1);
-    const int rows = int(std::clamp<size_t>(kBandBytes / rowBytes, 64, 512));
+    const int rows = std::min(int(std::clamp<size_t>(kBandBytes / rowBytes, 64, 512)), std::max(64, (windowY_ + 7) / 8));
     int band = std::max(8, (rows + cell_ - 1) / cell_);
     band += band & 1;
     int pixelRows = settings_.y1 - settings_.y0, nextPixelRow = 0;
