@@ -267,6 +267,8 @@ TEST(Sandbox, TrustedLibrariesShadeInProcessAndNoWorkerStarts) {
   RenderRun trusted = w.render(w.scene("h_clean"), "", {"-verbose", "4", "-trust", SANDRAY_HOSTILE_LIBRARY});
   RenderRun off = w.render(w.scene("h_clean"), "", {"-verbose", "4", "-sandbox", "off"});
   EXPECT_NE(sandboxed.log.find("starting sandbox workers"), std::string::npos) << sandboxed.log;
+  // Two host threads per shading thread only where the cores allow: TBB warns of the rest.
+  EXPECT_EQ(sandboxed.log.find("TBB Warning"), std::string::npos) << sandboxed.log;
   EXPECT_EQ(trusted.log.find("sandbox workers"), std::string::npos) << trusted.log;
   EXPECT_EQ(off.log.find("sandbox workers"), std::string::npos) << off.log;
   EXPECT_EQ(sandboxed.pixels, trusted.pixels);
