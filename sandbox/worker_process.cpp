@@ -250,8 +250,7 @@ WorkerProcess::JobResult WorkerProcess::renderRows(uint32_t slot, int first, int
   // forges its count cannot make the host wait for ever.
   auto until = std::chrono::steady_clock::now() + deadline;
   uint32_t rowsSeen = job.progress.load(std::memory_order_relaxed);
-  const int side = 1 << std::clamp(sampling_.maxLevel, 0, render::kMaxSampleLevel);
-  int restartsLeft = (last - first + 4 + 2 * int(std::ceil(sampling_.filter.height))) * side;
+  int restartsLeft = render::sampleRowsOfBand(sampling_, first, last);
   // Only this thread writes the slot's request; the worker may write anything anywhere.
   auto corrupted = [&] {
     std::lock_guard<std::mutex> hold(lifecycle_);

@@ -254,6 +254,34 @@ TEST(ImageSampler, BandsRenderedApartGiveTheWholeImageBitForBit) {
   }
 }
 
+// The host's bound on a worker's deadline restarts: as many as the band reports rows of samples.
+TEST(ImageSampler, ABandsRowsOfSamplesAreCountedAhead) {
+  class CountingSource final : public SampleSource {
+   public:
+    bool sample(float x, float, float values[]) override {
+      std::fill_n(values, kSampleValues, x > 10 ? 1.0f : 0.0f);
+      return true;
+    }
+    void batchDone() override { ++batches; }
+    int batches = 0;
+  };
+  const int levelPairs[][2] = {{0, 0}, {1, 1}, {-2, 0}, {0, 3}, {-3, 1}};
+  for (const auto& levels : levelPairs)
+    for (const char* filter : {"box", "gauss", "lanczos"})
+      for (int first : {0, 5, 30})
+        for (int height : {1, 2, 9}) {
+          SamplingSettings s = settings(levels[0], levels[1]);
+          s.filter = PixelFilter::named(filter, nullptr);
+          const int last = std::min(kSize, first + height);
+          CountingSource source;
+          std::vector<float> rgba(size_t(kSize) * (last - first) * 4);
+          sampleWindowRows(s, source, first, last, rgba.data(), nullptr);
+          EXPECT_EQ(source.batches, sampleRowsOfBand(s, first, last))
+              << "samples " << levels[0] << " " << levels[1] << ", " << filter << ", rows " << first << "-" << last;
+          EXPECT_GT(source.batches, 0);
+        }
+}
+
 TEST(ImageSampler, OnlyTheWindowIsRendered) {
   SamplingSettings s = settings(0, 0);
   s.x0 = 4, s.x1 = 10, s.y0 = 20, s.y1 = 21;

@@ -76,10 +76,11 @@ class LatticeRows {
   std::vector<uint8_t> states_;
 };
 
-class AdaptiveSampler {
+// Where the lattice's points and cells lie for a window's settings, and which lattice rows a
+// pixel row's filter reads.
+class LatticeLayout {
  public:
-  AdaptiveSampler(const SamplingSettings& s, SampleSource& source)
-      : settings_(s), source_(source), lattice_(0) {
+  explicit LatticeLayout(const SamplingSettings& s) : settings_(s) {
     maxLevel_ = std::clamp(s.maxLevel, kMinSampleLevel, kMaxSampleLevel);
     minLevel_ = std::clamp(s.minLevel, kMinSampleLevel, maxLevel_);
     int evalLevel = std::max(0, maxLevel_);
@@ -92,10 +93,51 @@ class AdaptiveSampler {
     cellsX_ = (windowX_ + cell_ - 1) / cell_;
     cellsY_ = (windowY_ + cell_ - 1) / cell_;
     nx_ = cellsX_ * cell_ + 1;
-    lattice_ = LatticeRows(nx_);
     filterTaps(settings_.filter.width, tapsX_, firstTapX_);
     filterTaps(settings_.filter.height, tapsY_, firstTapY_);
   }
+
+  // The cell rows [cyLo, cyHi) that pixel rows [first, last) of the window depend on. A
+  // point's value depends on its own cell row, and a point on the edge between two cell rows
+  // on both: the cell rows the rows' filter reads, and the neighbour of each edge row among them.
+  void cellRowsFor(int first, int last, int& cyLo, int& cyHi) const {
+    cyLo = cyHi = 0;
+    if (windowX_ == 0 || windowY_ == 0 || first >= last) return;
+    const int lo = firstRowFor(first), hi = lastRowFor(last - 1);
+    // Cells of one lattice step share no points that are not traced (`samples n n`).
+    cyLo = std::max(0, cell_ == 1 || lo % cell_ != 0 ? lo / cell_ : lo / cell_ - 1);
+    cyHi = std::min(cellsY_, hi / cell_ + 1);
+  }
+
+ protected:
+  // The lattice offsets (from a pixel's first point) within the filter's reach, and their weights.
+  void filterTaps(float support, std::vector<float>& weights, int& first) const {
+    float r = 0.5f * support;
+    first = static_cast<int>(std::ceil((0.5f - r) / spacing_ - 0.5f));
+    int last = static_cast<int>(std::floor((0.5f + r) / spacing_ - 0.5f));
+    weights.clear();
+    for (int k = first; k <= last; ++k) weights.push_back(settings_.filter.weight1d((k + 0.5f) * spacing_ - 0.5f, support));
+  }
+  // The lattice rows a pixel row reads: its filter's reach and (for the depth) its own points.
+  int lastRowFor(int pixelRow) const {
+    return std::min(std::max(pixelRow * side_ + firstTapY_ + int(tapsY_.size()), (pixelRow + 1) * side_) - 1, windowY_ - 1);
+  }
+  int firstRowFor(int pixelRow) const { return std::max(0, pixelRow * side_ + std::min(firstTapY_, 0)); }
+
+  const SamplingSettings& settings_;
+  int minLevel_ = 0, maxLevel_ = 0;
+  int side_ = 1;          // lattice points per pixel side at the filter's level, max(0, max)
+  float spacing_ = 1;     // pixels between lattice points
+  int tracedStep_ = 1;    // lattice steps between points of the `max` level
+  int cell_ = 1;          // lattice steps per side of a `min` cell
+  int windowX_ = 0, windowY_ = 0, cellsX_ = 0, cellsY_ = 0, nx_ = 0;
+  std::vector<float> tapsX_, tapsY_;
+  int firstTapX_ = 0, firstTapY_ = 0;
+};
+
+class AdaptiveSampler : private LatticeLayout {
+ public:
+  AdaptiveSampler(const SamplingSettings& s, SampleSource& source) : LatticeLayout(s), source_(source), lattice_(nx_) {}
 
   uint64_t run(float* pixels, float* depth, int imageWidth, ProgressBar* progress) {
     if (windowX_ == 0 || windowY_ == 0) return 0;
@@ -150,15 +192,11 @@ class AdaptiveSampler {
     return samples_;
   }
 
-  // Pixel rows [first, last) of the window, on this thread alone. A point's value depends on
-  // its own cell row, and a point on the edge between two cell rows on both: the cell rows
-  // sampled are those the rows' filter reads, and the neighbour of each edge row among them.
+  // Pixel rows [first, last) of the window, on this thread alone: the cell rows they depend on, sampled.
   uint64_t runRows(int first, int last, float* rgba, float* depth) {
-    if (windowX_ == 0 || windowY_ == 0 || first >= last) return 0;
-    const int lo = firstRowFor(first), hi = lastRowFor(last - 1);
-    // Cells of one lattice step share no points that are not traced (`samples n n`).
-    const int cyLo = std::max(0, cell_ == 1 || lo % cell_ != 0 ? lo / cell_ : lo / cell_ - 1);
-    const int cyHi = std::min(cellsY_, hi / cell_ + 1);
+    int cyLo, cyHi;
+    cellRowsFor(first, last, cyLo, cyHi);
+    if (cyLo >= cyHi) return 0;
     lattice_.startAt(cyLo * cell_);
     lattice_.extendTo(cyHi * cell_);
     uint64_t taken = 0;
@@ -176,20 +214,6 @@ class AdaptiveSampler {
   }
 
  private:
-  // The lattice offsets (from a pixel's first point) within the filter's reach, and their weights.
-  void filterTaps(float support, std::vector<float>& weights, int& first) const {
-    float r = 0.5f * support;
-    first = static_cast<int>(std::ceil((0.5f - r) / spacing_ - 0.5f));
-    int last = static_cast<int>(std::floor((0.5f + r) / spacing_ - 0.5f));
-    weights.clear();
-    for (int k = first; k <= last; ++k) weights.push_back(settings_.filter.weight1d((k + 0.5f) * spacing_ - 0.5f, support));
-  }
-  // The lattice rows a pixel row reads: its filter's reach and (for the depth) its own points.
-  int lastRowFor(int pixelRow) const {
-    return std::min(std::max(pixelRow * side_ + firstTapY_ + int(tapsY_.size()), (pixelRow + 1) * side_) - 1, windowY_ - 1);
-  }
-  int firstRowFor(int pixelRow) const { return std::max(0, pixelRow * side_ + std::min(firstTapY_, 0)); }
-
   // Traces the points of `batch` (`pairs` lattice i j pairs) not traced yet, together.
   void trace(const int* batch, size_t pairs, uint64_t& taken) {
     thread_local PerThreadVector<float> xy, values;
@@ -345,17 +369,8 @@ class AdaptiveSampler {
     return nearest;
   }
 
-  const SamplingSettings& settings_;
   SampleSource& source_;
-  int minLevel_ = 0, maxLevel_ = 0;
-  int side_ = 1;          // lattice points per pixel side at the filter's level, max(0, max)
-  float spacing_ = 1;     // pixels between lattice points
-  int tracedStep_ = 1;    // lattice steps between points of the `max` level
-  int cell_ = 1;          // lattice steps per side of a `min` cell
-  int windowX_ = 0, windowY_ = 0, cellsX_ = 0, cellsY_ = 0, nx_ = 0;
   LatticeRows lattice_;
-  std::vector<float> tapsX_, tapsY_;
-  int firstTapX_ = 0, firstTapY_ = 0;
   std::atomic<uint64_t> samples_{0};
 };
 
@@ -375,6 +390,12 @@ uint64_t sampleWindowRows(const SamplingSettings& settings, SampleSource& source
                           float* depth) {
   AdaptiveSampler sampler(settings, source);
   return sampler.runRows(first, last, rgba, depth);
+}
+
+int sampleRowsOfBand(const SamplingSettings& settings, int first, int last) {
+  int cyLo, cyHi;
+  LatticeLayout(settings).cellRowsFor(first, last, cyLo, cyHi);
+  return cyHi - cyLo;
 }
 
 }  // namespace sandray::render

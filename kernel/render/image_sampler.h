@@ -68,4 +68,8 @@ uint64_t sampleImage(const SamplingSettings& settings, SampleSource& source, flo
 uint64_t sampleWindowRows(const SamplingSettings& settings, SampleSource& source, int first, int last, float* rgba,
                           float* depth);
 
+// How many rows of samples sampleWindowRows takes for pixel rows [first, last): the times it
+// calls the source's batchDone.
+int sampleRowsOfBand(const SamplingSettings& settings, int first, int last);
+
 }  // namespace sandray::render
