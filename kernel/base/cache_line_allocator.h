@@ -22,7 +22,8 @@ struct CacheLineAllocator {
   T* allocate(size_t n) {
     return static_cast<T*>(::operator new(rounded(n), std::align_val_t(kCacheLine)));
   }
-  void deallocate(T* p, size_t n) { ::operator delete(p, rounded(n), std::align_val_t(kCacheLine)); }
+  // Not the sized delete: clang leaves it out of C++17 unless -fsized-deallocation is given.
+  void deallocate(T* p, size_t) { ::operator delete(p, std::align_val_t(kCacheLine)); }
   template <class U>
   bool operator==(const CacheLineAllocator<U>&) const { return true; }
   template <class U>
