@@ -9,8 +9,7 @@
 namespace sandray::plugins {
 namespace {
 
-thread_local const char* tEntry = nullptr;
-thread_local const char* tLibrary = nullptr;
+using breadcrumb_detail::tCrumb;
 
 void say(const char* s) {
   ssize_t ignored = write(2, s, strlen(s));
@@ -22,12 +21,12 @@ CrashBreadcrumb::Sink* gSink = nullptr;
 
 void onFatalSignal(int sig, siginfo_t* info, void* context) {
   if (gSink) gSink->crashed();
-  if (tEntry) {
+  if (tCrumb.entry) {
     say("sandray fatal: shader code crashed in ");
-    say(tEntry);
-    if (tLibrary) {
+    say(tCrumb.entry);
+    if (tCrumb.library) {
       say(" (library ");
-      say(tLibrary);
+      say(tCrumb.library);
       say(")");
     }
     say(sig == SIGSEGV ? ": segmentation fault\n" : sig == SIGFPE ? ": arithmetic exception\n"
@@ -66,9 +65,6 @@ void installOnce() {
 // A stack overflow in shader code must still reach the handler: each thread that
 // runs shaders gets an alternate signal stack once.
 static void ensureAlternateStack() {
-  thread_local bool done = false;
-  if (done) return;
-  done = true;
   stack_t current;
   if (sigaltstack(nullptr, &current) == 0 && !(current.ss_flags & SS_DISABLE)) return;  // someone set one
   static thread_local char area[64 * 1024];
@@ -79,25 +75,29 @@ static void ensureAlternateStack() {
   sigaltstack(&st, nullptr);
 }
 
-CrashBreadcrumb::CrashBreadcrumb(const char* entryPoint, const char* library)
-    : previousEntry_(tEntry), previousLibrary_(tLibrary) {
+namespace breadcrumb_detail {
+void prepareThread() {
   installOnce();
   ensureAlternateStack();
-  tEntry = entryPoint;
-  tLibrary = library;
-  if (gSink) gSink->running(entryPoint);
+  tCrumb.prepared = true;
 }
-
-CrashBreadcrumb::~CrashBreadcrumb() {
-  tEntry = previousEntry_;
-  tLibrary = previousLibrary_;
-  if (gSink) gSink->running(previousEntry_);
-}
+}  // namespace breadcrumb_detail
 
 void CrashBreadcrumb::setSink(Sink* sink) { gSink = sink; }
 
 void CrashBreadcrumb::announce(const char* entryPoint, const char* shader, const char* library) {
   if (gSink) gSink->announce(entryPoint, shader, library);
+}
+
+void CrashBreadcrumb::guard(const volatile uint32_t* first, const volatile uint32_t* second, const uint32_t intact[2],
+                            void (*broken)()) {
+  breadcrumb_detail::Guard& g = breadcrumb_detail::gGuard;
+  const bool on = first && second && intact && broken;
+  g.words[0] = first;
+  g.words[1] = second;
+  g.intact[0] = on ? intact[0] : 0;
+  g.intact[1] = on ? intact[1] : 0;
+  g.broken = on ? broken : nullptr;
 }
 
 }  // namespace sandray::plugins

@@ -90,8 +90,16 @@ class PipeSink final : public DiagnosticSink {
   }
 };
 
-// Publishes the entry points and the one running now to the channel, for the host to read
-// after a crash. Called around every shader call: a check and a store.
+// Shader code overwrote the channel's header: said, blamed on this thread's slot, and the
+// worker ends at once (the breadcrumb still names the code that just returned).
+void channelBroken() {
+  gChannel->violation.store(kChannelCorrupted, std::memory_order_release);
+  blameThisThread();
+  raise(SIGKILL);
+}
+
+// Publishes the entry points to the channel, for the host to read after a crash; each thread
+// publishes the one running on it into its job's slot (CrashBreadcrumb::publishTo).
 class ChannelBreadcrumbs final : public plugins::CrashBreadcrumb::Sink {
  public:
   explicit ChannelBreadcrumbs(WorkerChannel& channel) : channel_(channel) {}
@@ -104,15 +112,6 @@ class ChannelBreadcrumbs final : public plugins::CrashBreadcrumb::Sink {
     copy(b.library, library, sizeof b.library);
     b.key = reinterpret_cast<uint64_t>(entry);
     channel_.breadcrumbCount.store(n + 1, std::memory_order_release);
-  }
-  void running(const char* entry) override {
-    // Shader code that scribbled over the channel is caught as it returns, still named.
-    if (channel_.magic != kChannelMagic || channel_.protocol != kChannelProtocol) {
-      channel_.violation.store(kChannelCorrupted, std::memory_order_release);
-      blameThisThread();
-      raise(SIGKILL);
-    }
-    jobSlot(channel_, tSlot).running.store(reinterpret_cast<uint64_t>(entry), std::memory_order_release);
   }
   void crashed() override { blameThisThread(); }
 
@@ -158,6 +157,7 @@ void renderJob(WorkerChannel& channel, uint32_t slot, const render::SamplingSett
                render::Renderer& renderer, const plugins::ShaderHost& shaders, std::mutex& publishing) {
   tSlot = slot;
   JobSlot& job = jobSlot(channel, slot);
+  plugins::CrashBreadcrumb::publishTo(&job.running);
   const uint32_t request = job.request.load(std::memory_order_acquire);
   const int width = sampling.x1 - sampling.x0, rows = sampling.y1 - sampling.y0;
   const int first = std::clamp(job.firstRow, 0, rows);
@@ -272,6 +272,9 @@ int main(int argc, char** argv) {
   Session session(sink, options);
   ChannelBreadcrumbs breadcrumbs(channel);
   plugins::CrashBreadcrumb::setSink(&breadcrumbs);
+  const uint32_t intact[2] = {kChannelMagic, kChannelProtocol};
+  plugins::CrashBreadcrumb::guard(&channel.magic, &channel.protocol, intact, channelBroken);
+  plugins::CrashBreadcrumb::publishTo(&jobSlot(channel, 0).running);  // inits and `call`s: slot 0's
   render::Renderer renderer(session.shaders());
   renderer.setThreads(1);
   render::RenderOverrides overrides;
