@@ -41,11 +41,16 @@ int main(int argc, char** argv) {
                          {source + "/base_shaders", source + "/bench/accuracy"},
                          {build + "/bench/accuracy_shaders.so", build + "/bench/bench_shaders.so"});
   BenchContext bench(command, source + "/bench/scenes", charts, runs);
-  bench.summary(format("Every time is the median of %d runs (references: one run), in one session on one machine.\n",
-                       runs));
   try {
+    // Each part's text between markers: splice_summary.py replaces only the parts of this run.
     for (const auto& [name, run] : parts)
-      if (chosen.empty() || std::find(chosen.begin(), chosen.end(), name) != chosen.end()) run(bench);
+      if (chosen.empty() || std::find(chosen.begin(), chosen.end(), name) != chosen.end()) {
+        bench.summary("<!-- part: " + name + " -->");
+        bench.summary(format("_Every time is the median of %d runs (references: one run), in one session on one machine._\n",
+                             runs));
+        run(bench);
+        bench.summary("<!-- part end: " + name + " -->");
+      }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_accuracy: %s\n", e.what());
     return 1;
