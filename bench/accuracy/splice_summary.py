@@ -33,10 +33,10 @@ if begin in page and end in page:
 else:
     head, tail = page.rstrip("\n") + "\n\n", "\n"
 # When and where each fresh part ran, under its marker.
-fresh = {n: t.replace("-->\n", f"-->\n_Run {machine}._\n", 1) for n, t in fresh.items()}
+fresh = {n: t if "-->\n_Run " in t else t.replace("-->\n", f"-->\n_Run {machine}._\n", 1) for n, t in fresh.items()}
 merged = {**kept, **fresh}
 names = [n for n in ORDER if n in merged] + sorted(n for n in merged if n not in ORDER)
-summary = intro + "\n\n" + "\n".join(merged[n] for n in names)
+summary = "\n\n".join(p for p in [intro, "\n".join(merged[n] for n in names)] if p)
 with open(summary_path, "w") as f:
     f.write(summary.rstrip("\n") + "\n")
 section = f"{begin}\n_Written by `scripts/bench accuracy`; each part says when and where it ran._\n\n{summary.rstrip()}\n{end}"
