@@ -3,8 +3,9 @@
 // In a sandbox worker, each thread also publishes the running entry point to a word in shared
 // memory, where the host reads it after the worker died or hung (sandbox/worker_channel.h).
 // Around every shader call, so inline: a few thread-local stores, and in a worker a check of
-// two words and a store (out of line, with a virtual call to publish, it cost 5.1-6.0 ns a
-// call against 2.7-3.0 ns inline: 1% of a render of the benchmark scene, docs/benchmarks.md).
+// two words and a store. Out of line, with a virtual call to publish, it cost 6.1 ns a call
+// in-process and 8.0-8.4 ns in a worker; inline 2.9 and 4.4 ns (a micro-benchmark; a connected
+// shader call of `scripts/bench calls` went from 33-34 ns to 29-30 ns, docs/benchmarks.md).
 #pragma once
 
 #include <atomic>
