@@ -2,6 +2,7 @@
 pkg_check_modules(SECCOMP REQUIRED IMPORTED_TARGET libseccomp)
 
 add_library(sandray_sandbox STATIC
+  band_values.cpp
   outcome.cpp
   futex_word.cpp
   lockdown.cpp

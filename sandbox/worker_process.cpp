@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "sandbox/band_values.h"
 #include "sandbox/futex_word.h"
 #include "sandbox/lockdown.h"
 
@@ -302,46 +303,7 @@ WorkerProcess::JobResult WorkerProcess::renderRows(uint32_t slot, int first, int
   }
   if (c.magic != kChannelMagic || c.protocol != kChannelProtocol || job.firstRow != first || job.lastRow != last)
     return corrupted();
-  // Every value is checked: a pixel with a component that is not finite becomes black and
-  // transparent. On the bits, without branches (half the time of a test per value: 2.5 ms
-  // against 4.5 ms for a 1920 x 1080 image with depth, time the host takes from the worker's cores).
-  const size_t pixels = size_t(out.width) * (last - first);
-  const float* rgba = job.pixels;
-  const float* depth = job.pixels + 4 * pixels;
-  auto bits = [](float f) {
-    uint32_t b;
-    std::memcpy(&b, &f, sizeof b);
-    return b;
-  };
-  auto masked = [](float f, uint32_t mask) {
-    uint32_t b;
-    std::memcpy(&b, &f, sizeof b);
-    b &= mask;
-    std::memcpy(&f, &b, sizeof b);
-    return f;
-  };
-  auto finiteMask = [](uint32_t b) { return (b & 0x7f800000u) != 0x7f800000u ? ~0u : 0u; };  // not Inf, not NaN
-  for (int r = 0; r < last - first; ++r) {
-    const float* from = rgba + 4 * size_t(r) * out.width;
-    float* to = out.rgba + 4 * size_t(r) * out.rowStride;
-    uint32_t bad = 0;
-    for (int x = 0; x < out.width; ++x) {
-      const float* v = from + 4 * x;
-      const uint32_t finite = finiteMask(bits(v[0])) & finiteMask(bits(v[1])) & finiteMask(bits(v[2])) & finiteMask(bits(v[3]));
-      for (int j = 0; j < 4; ++j) to[4 * x + j] = masked(v[j], finite);
-      bad += finite ? 0 : 1;
-    }
-    if (out.depth) {
-      const float* z = depth + size_t(r) * out.width;
-      float* zTo = out.depth + size_t(r) * out.rowStride;
-      for (int x = 0; x < out.width; ++x) {
-        const uint32_t finite = finiteMask(bits(z[x]));
-        zTo[x] = masked(z[x], finite);
-        bad += finite ? 0 : 1;
-      }
-    }
-    badValues += bad;
-  }
+  badValues += copyCheckedBand(job.pixels, out.width, last - first, out.rgba, out.depth, out.rowStride);
   return JobResult::Done;
 }
 

@@ -1,14 +1,18 @@
 // The sandbox's parts that need no worker: which libraries are trusted, reading a library's
 // exported names without loading it (malformed files included), the scene snapshot a
 // worker reads (tags kept across deleted elements, object geometry left out), and the
-// futex words that wake a sleeping peer only when it sleeps.
+// futex words that wake a sleeping peer only when it sleeps, and the check of the values a
+// worker hands back.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 #include "plugins/elf_exports.h"
 #include "plugins/library_registry.h"
+#include "sandbox/band_values.h"
 #include "sandbox/futex_word.h"
 #include "sandbox/scene_snapshot.h"
 #include "test_support.h"
@@ -125,3 +129,38 @@ TEST(SleeperWord, AnUnchangedWordTimesOutAndAChangedOneReturnsAtOnce) {
 
 }  // namespace
 }  // namespace sandray::test
+
+// The host's check of what a worker wrote: NaN and both infinities, in colour or depth, never
+// reach the image; every finite value (negative zero, the largest float, denormals) does, bit
+// for bit; rows land `rowStride` apart.
+TEST(BandValues, OnlyFiniteValuesReachTheImage) {
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const float big = std::numeric_limits<float>::max(), tiny = std::numeric_limits<float>::denorm_min();
+  const int width = 3, rows = 2, stride = 5;
+  // Pixels: fine, NaN in r, fine (extremes), -Inf in a, +Inf in b, fine; then their depths.
+  const std::vector<float> slot = {0.5f, 0.25f, 1, 1,  nan, 0, 0, 1,  -0.0f, big, tiny, -big,
+                                   1, 1, 1, -inf,      0, inf, 0, 0,  0.1f, 0.2f, 0.3f, 0.4f,
+                                   2, nan, 3,          -inf, 4, inf};
+  std::vector<float> rgba(size_t(4) * stride * rows, -7.0f), depth(size_t(stride) * rows, -7.0f);
+  EXPECT_EQ(sandray::sandbox::copyCheckedBand(slot.data(), width, rows, rgba.data(), depth.data(), stride), 6u);
+  auto bits = [](float f) {
+    uint32_t b;
+    std::memcpy(&b, &f, sizeof b);
+    return b;
+  };
+  const std::vector<float> wantRgba = {0.5f, 0.25f, 1, 1, 0, 0, 0, 0, -0.0f, big, tiny, -big,
+                                       0, 0, 0, 0,        0, 0, 0, 0, 0.1f, 0.2f, 0.3f, 0.4f};
+  const std::vector<float> wantDepth = {2, 0, 3, 0, 4, 0};
+  for (int r = 0; r < rows; ++r)
+    for (int x = 0; x < width; ++x) {
+      for (int k = 0; k < 4; ++k)
+        EXPECT_EQ(bits(rgba[4 * (size_t(r) * stride + x) + k]), bits(wantRgba[4 * (size_t(r) * width + x) + k]))
+            << r << " " << x << " " << k;
+      EXPECT_EQ(bits(depth[size_t(r) * stride + x]), bits(wantDepth[size_t(r) * width + x])) << r << " " << x;
+    }
+  EXPECT_EQ(rgba[4 * width], -7.0f);  // beyond the band's width: untouched
+  EXPECT_EQ(depth[width], -7.0f);
+  // Without depth, only colours are read and counted.
+  std::vector<float> alone(size_t(4) * stride * rows);
+  EXPECT_EQ(sandray::sandbox::copyCheckedBand(slot.data(), width, rows, alone.data(), nullptr, stride), 3u);
+}
