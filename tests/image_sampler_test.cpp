@@ -174,6 +174,23 @@ TEST(ImageSampler, ALineThinnerThanTheMinCellIsMissed) {
   EXPECT_NEAR(foundSum / kSize, 0.25f, 1e-6);  // one of the four sample columns lands on it
 }
 
+// A bar along the first cell row, between the rows of its cells' corners, which only the
+// first cell's corner catches: each split cell's point on its right edge hits the bar, so the
+// next cell splits too, along the whole bar.
+TEST(ImageSampler, AFeatureANeighbourCaughtIsFollowedBetweenTheCorners) {
+  auto bar = [](float x, float y) { return (x < 0.3f && y < 0.7f) || (x < 20 && y > 0.55f && y < 0.7f) ? 1.0f : 0.0f; };
+  FunctionSource adaptiveSource(bar), uniformSource(bar);
+  std::vector<float> adaptive = render(settings(0, 2), adaptiveSource);
+  std::vector<float> uniform = render(settings(2, 2), uniformSource);
+  for (int x = 1; x < 20; ++x) {
+    // One of the four rows of samples of a pixel at level 2 lies on the bar.
+    ASSERT_FLOAT_EQ(adaptive[x * 4], 0.25f) << "pixel " << x;
+    ASSERT_FLOAT_EQ(adaptive[x * 4], uniform[x * 4]) << "pixel " << x;
+  }
+  for (int x = 21; x < kSize; ++x) ASSERT_FLOAT_EQ(adaptive[x * 4], 0.0f) << "pixel " << x;
+  EXPECT_LT(adaptiveSource.count.load(), uniformSource.count.load() / 4);
+}
+
 TEST(ImageSampler, NegativeLevelsShareOneSampleAmongPixels) {
   FunctionSource source([](float x, float) { return x; });
   std::vector<float> im = render(settings(-1, -1), source);

@@ -18,12 +18,16 @@ set key bottom left
 plot dir.'/aa.csv' using 5:(keep(6, 'uniform')) title 'uniform 1/4/16/64 spp' lw 2, \
      '' using 5:(keep(6, 'adaptive -1..3')) title 'adaptive -1 3', \
      '' using 5:(keep(6, 'adaptive 0..3')) title 'adaptive 0 3', \
-     '' using 5:(keep(6, 'adaptive 1..3')) title 'adaptive 1 3'
+     '' using 5:(keep(6, 'adaptive 1..3')) title 'adaptive 1 3', \
+     '' using 5:(keep(6, 'adaptive 0..2')) title 'adaptive 0 2', \
+     '' using 5:(keep(6, 'adaptive 1..2')) title 'adaptive 1 2'
 set ylabel 'largest error of one pixel'
 plot dir.'/aa.csv' using 5:(keep(7, 'uniform')) title 'uniform 1/4/16/64 spp' lw 2, \
      '' using 5:(keep(7, 'adaptive -1..3')) title 'adaptive -1 3', \
      '' using 5:(keep(7, 'adaptive 0..3')) title 'adaptive 0 3', \
-     '' using 5:(keep(7, 'adaptive 1..3')) title 'adaptive 1 3'
+     '' using 5:(keep(7, 'adaptive 1..3')) title 'adaptive 1 3', \
+     '' using 5:(keep(7, 'adaptive 0..2')) title 'adaptive 0 2', \
+     '' using 5:(keep(7, 'adaptive 1..2')) title 'adaptive 1 2'
 unset multiplot
 
 # 2. Area-light noise against Lambert's closed form, with the 1/sqrt(N) line.

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <regex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "image_measures.h"
@@ -60,16 +61,18 @@ void antiAliasing(BenchContext& bench) {
   }
   double best = -1;
   std::string bestCurve;
-  for (int minLevel : {-1, 0, 1}) {
+  // Level 3 refines edges past uniform 16's accuracy; level 2 stops where it does.
+  const std::pair<int, int> ranges[] = {{-1, 3}, {0, 3}, {1, 3}, {0, 2}, {1, 2}};
+  for (auto [minLevel, maxLevel] : ranges) {
     std::vector<Point> curve, bySamples;
     for (const char* contrast : {"0.5", "0.2", "0.1", "0.05", "0.02"}) {
-      const std::string mn = std::to_string(minLevel);
-      Measured m = bench.render(scene, "aa_adaptive" + mn + "_" + contrast,
-                                {"-samples", mn, "3", "-contrast", contrast, contrast, contrast, contrast});
+      const std::string mn = std::to_string(minLevel), mx = std::to_string(maxLevel);
+      Measured m = bench.render(scene, "aa_adaptive" + mn + "_" + mx + "_" + contrast,
+                                {"-samples", mn, mx, "-contrast", contrast, contrast, contrast, contrast});
       Difference d = difference(m.image, reference.image);
       const double spp = eyeRays(m.log) / kAaPixels;
-      std::string row = format("adaptive %d..3,%d 3,%s,%.2f,%.5f,%.6f,%.5f", minLevel, minLevel, contrast, spp,
-                               m.renderSeconds, d.rmse, d.maxError);
+      std::string row = format("adaptive %d..%d,%d %d,%s,%.2f,%.5f,%.6f,%.5f", minLevel, maxLevel, minLevel, maxLevel,
+                               contrast, spp, m.renderSeconds, d.rmse, d.maxError);
       rows.push_back(row);
       bench.summary("| " + std::regex_replace(row, std::regex(","), " | ") + " |");
       curve.push_back({m.renderSeconds, d.rmse});
@@ -77,7 +80,7 @@ void antiAliasing(BenchContext& bench) {
     }
     double t = whereReaches(curve, uniform16Rmse);
     if (t > 0 && (best < 0 || t < best))
-      best = t, bestSpp = whereReaches(bySamples, uniform16Rmse), bestCurve = format("adaptive %d..3", minLevel);
+      best = t, bestSpp = whereReaches(bySamples, uniform16Rmse), bestCurve = format("adaptive %d..%d", minLevel, maxLevel);
   }
   bench.writeCsv("aa", "method,samples,contrast,spp,render_s,rmse,max_error", rows);
   if (best > 0)

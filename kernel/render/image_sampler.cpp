@@ -285,28 +285,96 @@ class AdaptiveSampler : private LatticeLayout {
 
   // The row's cells, whose corners are traced: split where they differ, else interpolated.
   // Level by level across the row, so that each level's new points are traced together (a
-  // sandbox worker gets them in one job; Embree traces them as packets). The result does not
-  // depend on the order: corners are always traced points, and fill() lets finer cells win.
+  // sandbox worker gets them in one job; Embree traces them as packets). A cell whose corners
+  // agree is split too when a point its split neighbour traced on their shared edge differs
+  // from them: a feature that crosses the cell between its corners is then followed from a
+  // neighbour that caught it. The result does not depend on the order: a cell splits when its
+  // corners or its neighbours' points say so, whichever splits first, and fill() lets finer
+  // cells win. Only the row's own points count, never those on its upper and lower edges,
+  // which the next row may or may not have traced yet.
   void refineRow(int j0, uint64_t& taken) {
-    thread_local PerThreadVector<int> cells, split, batch;
+    // The level's cells by key(), in order, and whether each is split.
+    thread_local PerThreadVector<int64_t> cells, finer;
+    thread_local PerThreadVector<uint8_t> split;
+    thread_local PerThreadVector<int> batch;
+    thread_local PerThreadVector<size_t> fresh, next;  // cells split in the last round
     cells.clear();
-    for (int cx = 0; cx < cellsX_; ++cx) append(cells, cx * cell_, j0);
+    for (int cx = 0; cx < cellsX_; ++cx) cells.push_back(key(cx * cell_, j0));
     for (int s = cell_; !cells.empty(); s /= 2) {
-      split.clear();
-      batch.clear();
-      const int h = s / 2;
-      for (size_t k = 0; k < cells.size(); k += 2) {
-        int i0 = cells[k], c0 = cells[k + 1];
-        if (s > tracedStep_ && differs(i0, c0, s)) {
-          append(batch, i0 + h, c0, i0, c0 + h, i0 + h, c0 + h, i0 + s, c0 + h, i0 + h, c0 + s);
-          for (int q = 0; q < 4; ++q) append(split, i0 + (q & 1) * h, c0 + (q >> 1) * h);
-        } else {
-          fill(i0, c0, s);
-        }
+      if (s <= tracedStep_) {
+        for (int64_t c : cells) fill(int(c % nx_), int(c / nx_), s);
+        break;
       }
-      if (!batch.empty()) trace(batch.data(), batch.size() / 2, taken);
-      cells.swap(split);
+      batch.clear();
+      fresh.clear();
+      split.assign(cells.size(), 0);
+      for (size_t k = 0; k < cells.size(); ++k) {
+        const int i0 = int(cells[k] % nx_), c0 = int(cells[k] / nx_);
+        if (differs(i0, c0, s)) split[k] = 1, splitPoints(i0, c0, s, batch), fresh.push_back(k);
+      }
+      while (!batch.empty()) {
+        trace(batch.data(), batch.size() / 2, taken);
+        batch.clear();
+        next.clear();
+        for (size_t k : fresh) {
+          const int i0 = int(cells[k] % nx_), c0 = int(cells[k] / nx_);
+          const int around[4][2] = {{i0 - s, c0}, {i0 + s, c0}, {i0, c0 - s}, {i0, c0 + s}};
+          for (const auto& n : around) {
+            if (n[0] < 0) continue;
+            auto at = std::lower_bound(cells.begin(), cells.end(), key(n[0], n[1]));
+            if (at == cells.end() || *at != key(n[0], n[1])) continue;
+            const size_t m = size_t(at - cells.begin());
+            if (split[m] || !edgeDiffers(n[0], n[1], s, j0)) continue;
+            split[m] = 1, splitPoints(n[0], n[1], s, batch), next.push_back(m);
+          }
+        }
+        fresh.swap(next);
+      }
+      // The split cells' quarters, in order: the cells of one lattice row of this level share
+      // their upper quarters' row, then their lower quarters'.
+      finer.clear();
+      const int h = s / 2;
+      for (size_t first = 0; first < cells.size();) {
+        const int64_t row = cells[first] / nx_;
+        size_t last = first;
+        while (last < cells.size() && cells[last] / nx_ == row) ++last;
+        for (int q = 0; q < 2; ++q)
+          for (size_t k = first; k < last; ++k)
+            if (split[k]) finer.push_back(cells[k] + int64_t(q) * h * nx_), finer.push_back(cells[k] + int64_t(q) * h * nx_ + h);
+        for (size_t k = first; k < last; ++k)
+          if (!split[k]) fill(int(cells[k] % nx_), int(row), s);
+        first = last;
+      }
+      cells.swap(finer);
     }
+  }
+
+  int64_t key(int i, int j) const { return int64_t(j) * nx_ + i; }
+
+  // The five new points of the cell of side s at lattice point (i0, j0), into `batch`.
+  void splitPoints(int i0, int j0, int s, PerThreadVector<int>& batch) {
+    const int h = s / 2;
+    append(batch, i0 + h, j0, i0, j0 + h, i0 + h, j0 + h, i0 + s, j0 + h, i0 + h, j0 + s);
+  }
+
+  // Whether a traced midpoint of the cell's edges differs from its corners by more than
+  // `contrast`, counting only the midpoints inside the cell row that starts at lattice row j0.
+  bool edgeDiffers(int i0, int c0, int s, int j0) {
+    const int h = s / 2;
+    const float* c[4] = {lattice_.color(i0, c0), lattice_.color(i0 + s, c0), lattice_.color(i0, c0 + s),
+                         lattice_.color(i0 + s, c0 + s)};
+    const int mids[4][2] = {{i0, c0 + h}, {i0 + s, c0 + h}, {i0 + h, c0}, {i0 + h, c0 + s}};
+    const bool inRow[4] = {true, true, c0 != j0, c0 + s != j0 + cell_};
+    for (int m = 0; m < 4; ++m) {
+      if (!inRow[m] || lattice_.state(mids[m][0], mids[m][1]) != kTraced) continue;
+      const float* v = lattice_.color(mids[m][0], mids[m][1]);
+      for (int k = 0; k < 4; ++k) {
+        float lo = std::min({c[0][k], c[1][k], c[2][k], c[3][k], v[k]});
+        float hi = std::max({c[0][k], c[1][k], c[2][k], c[3][k], v[k]});
+        if (hi - lo > settings_.contrast[k]) return true;
+      }
+    }
+    return false;
   }
 
   // Points inside an unsplit cell are interpolated from its corners; a point on an edge

@@ -3,8 +3,11 @@
 // Samples lie on a lattice. Level n has 2^n points per pixel side (negative n: one point
 // per 2^-n pixels). The window is cut into cells the size of the `min` lattice; a cell
 // whose four corner samples differ by more than `contrast` in any channel is split into
-// four, down to the `max` lattice. A cell that is not split fills the finer lattice
-// points inside it by bilinear interpolation of its corners. The pixel filter then
+// four, down to the `max` lattice. So is a cell beside a split one of its size when the
+// point that split traced on their shared edge differs from its corners (edges between
+// rows of `min` cells excepted): a feature caught at one cell's corner is followed into its
+// neighbours. A cell that is not split fills the finer lattice points inside it by
+// bilinear interpolation of its corners. The pixel filter then
 // gathers the lattice points of level max(0, max) around each pixel.
 //
 // A sample's position and colour depend only on its lattice point, and the order in which
