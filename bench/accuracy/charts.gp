@@ -14,7 +14,7 @@ set multiplot layout 1,2 title 'Anti-aliasing (bench/scenes/aa.mi): error agains
 set logscale xy
 set xlabel 'render time (s)'
 set ylabel 'RMSE'
-set key bottom left
+set key top right
 plot dir.'/aa.csv' using 5:(keep(6, 'uniform')) title 'uniform 1/4/16/64 spp' lw 2, \
      '' using 5:(keep(6, 'adaptive -1..3')) title 'adaptive -1 3', \
      '' using 5:(keep(6, 'adaptive 0..3')) title 'adaptive 0 3', \
