@@ -238,8 +238,8 @@ class AdaptiveSampler : private LatticeLayout {
     int count = int(todo.size() / 2);
     if (count == 0) return;
     // Not cleared: the source answers every position, and only answered values are read.
-    values.resize(size_t(count) * kSampleValues);
-    answered.resize(size_t(count));
+    // Grown, never shrunk, so that they are zeroed once, not at every larger batch.
+    if (answered.size() < size_t(count)) values.resize(size_t(count) * kSampleValues), answered.resize(size_t(count));
     source_.sampleMany(count, xy.data(), values.data(), answered.data());
     for (int k = 0; k < count; ++k) {
       float* c = lattice_.color(todo[2 * k], todo[2 * k + 1]);
@@ -317,15 +317,22 @@ class AdaptiveSampler : private LatticeLayout {
         batch.clear();
         next.clear();
         for (size_t k : fresh) {
-          const int i0 = int(cells[k] % nx_), c0 = int(cells[k] / nx_);
-          const int around[4][2] = {{i0 - s, c0}, {i0 + s, c0}, {i0, c0 - s}, {i0, c0 + s}};
-          for (const auto& n : around) {
-            if (n[0] < 0) continue;
-            auto at = std::lower_bound(cells.begin(), cells.end(), key(n[0], n[1]));
-            if (at == cells.end() || *at != key(n[0], n[1])) continue;
-            const size_t m = size_t(at - cells.begin());
-            if (split[m] || !edgeDiffers(n[0], n[1], s, j0)) continue;
-            split[m] = 1, splitPoints(n[0], n[1], s, batch), next.push_back(m);
+          size_t around[4], count = 0;
+          // Beside it in the same lattice row, it is the cell before or after in `cells`;
+          // above and below (only inside the row of `min` cells), it is looked for.
+          if (k > 0 && cells[k - 1] == cells[k] - s) around[count++] = k - 1;
+          if (k + 1 < cells.size() && cells[k + 1] == cells[k] + s) around[count++] = k + 1;
+          for (int64_t up : {cells[k] - int64_t(s) * nx_, cells[k] + int64_t(s) * nx_}) {
+            const int64_t row = up / nx_;
+            if (row < j0 || row >= j0 + cell_) continue;
+            auto at = std::lower_bound(cells.begin(), cells.end(), up);
+            if (at != cells.end() && *at == up) around[count++] = size_t(at - cells.begin());
+          }
+          for (size_t a = 0; a < count; ++a) {
+            const size_t m = around[a];
+            const int i = int(cells[m] % nx_), j = int(cells[m] / nx_);
+            if (split[m] || !edgeDiffers(i, j, s, j0)) continue;
+            split[m] = 1, splitPoints(i, j, s, batch), next.push_back(m);
           }
         }
         fresh.swap(next);
@@ -387,16 +394,19 @@ class AdaptiveSampler : private LatticeLayout {
     std::copy_n(lattice_.color(i0 + s, j0), kSampleValues, c10);
     std::copy_n(lattice_.color(i0, j0 + s), kSampleValues, c01);
     std::copy_n(lattice_.color(i0 + s, j0 + s), kSampleValues, c11);
-    for (int j = j0; j <= j0 + s; ++j)
-      for (int i = i0; i <= i0 + s; ++i) {
-        uint8_t& state = lattice_.state(i, j);
-        if (state == kTraced || (state != kEmpty && state <= mark)) continue;
-        float t = float(i - i0) / s, u = float(j - j0) / s;
-        float* c = lattice_.color(i, j);
-        for (int k = 0; k < kSampleValues; ++k)
-          c[k] = (1 - t) * (1 - u) * c00[k] + t * (1 - u) * c10[k] + (1 - t) * u * c01[k] + t * u * c11[k];
-        state = mark;
+    const float step = 1.0f / float(s);  // exact: s is a power of two
+    for (int j = j0; j <= j0 + s; ++j) {
+      const float u = float(j - j0) * step;
+      uint8_t* states = &lattice_.state(i0, j);
+      float* c = lattice_.color(i0, j);
+      for (int i = 0; i <= s; ++i, c += kSampleValues) {
+        if (states[i] == kTraced || (states[i] != kEmpty && states[i] <= mark)) continue;
+        const float t = float(i) * step;
+        const float w00 = (1 - t) * (1 - u), w10 = t * (1 - u), w01 = (1 - t) * u, w11 = t * u;
+        for (int k = 0; k < kSampleValues; ++k) c[k] = w00 * c00[k] + w10 * c10[k] + w01 * c01[k] + w11 * c11[k];
+        states[i] = mark;
       }
+    }
   }
 
   // Pixel row p into `rgba` (4 floats a pixel of the window's row) and `depth` (1), if not null.

@@ -154,8 +154,10 @@ void Renderer::sampleMany(int count, const float* xy, float* values, uint8_t* an
   // Eye rays of neighbouring samples are coherent: Embree traces them together as packets.
   thread_local PerThreadVector<RTCRayHit> hits;
   thread_local PerThreadVector<Ray> rays;
-  hits.resize(size_t(count));
-  rays.resize(size_t(count));
+  // Grown, never shrunk: a resize that grows value-initializes the new elements, and the
+  // batches' sizes go up and down (adaptive sampling), so shrinking made every larger batch
+  // zero its rays again.
+  if (hits.size() < size_t(count)) hits.resize(size_t(count)), rays.resize(size_t(count));
   for (int k = 0; k < count; ++k) {
     rays[k] = eyeCamera_->primaryRay(xy[2 * k], xy[2 * k + 1]);
     hits[k] = rayHitFor(rays[k]);
