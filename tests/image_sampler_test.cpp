@@ -310,6 +310,36 @@ TEST(ImageSampler, OnlyTheWindowIsRendered) {
       ASSERT_EQ(im[(y * kSize + x) * 4], (y == 20 && x >= 4 && x < 10) ? 2.0f : -1.0f) << x << "," << y;
 }
 
+// A pixel is the filter-weighted mean of the samples within the filter's reach, cut off at
+// the window's edges: summed here point by point in two dimensions, against the sampler's
+// two passes (along rows, then down columns) for filters wider than a pixel.
+TEST(ImageSampler, APixelIsTheFilterWeightedMeanOfTheSamplesAroundIt) {
+  auto smooth = [](float x, float y) { return 0.5f + 0.3f * std::sin(0.7f * x) * std::cos(0.45f * y) + 0.004f * x * y; };
+  for (const char* name : {"box", "triangle", "gauss", "mitchell", "lanczos"}) {
+    for (int level : {0, 1, 2}) {
+      SCOPED_TRACE(::testing::Message() << name << ", level " << level);
+      SamplingSettings s = settings(level, level);
+      s.filter = PixelFilter::named(name, nullptr);
+      FunctionSource source(smooth);
+      std::vector<float> im = render(s, source);
+      const int side = 1 << level;
+      for (int py : {0, 1, 13, kSize - 1})
+        for (int px : {0, 2, 17, kSize - 1}) {
+          double sum = 0, weights = 0;
+          for (int j = 0; j < kSize * side; ++j)
+            for (int i = 0; i < kSize * side; ++i) {
+              const float x = (i + 0.5f) / side, y = (j + 0.5f) / side;
+              const double w = double(s.filter.weight1d(x - (px + 0.5f), s.filter.width)) *
+                               s.filter.weight1d(y - (py + 0.5f), s.filter.height);
+              sum += w * smooth(x, y);
+              weights += w;
+            }
+          ASSERT_NEAR(im[(py * kSize + px) * 4], sum / weights, 2e-6) << "pixel " << px << "," << py;
+        }
+    }
+  }
+}
+
 TEST(ImageSampler, WideFiltersBlurAStepSymmetrically) {
   SamplingSettings s = settings(0, 0);
   s.filter = PixelFilter::named("gauss", nullptr);  // width 3: a pixel and its neighbours

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "base/cache_line_allocator.h"
@@ -137,6 +138,10 @@ class LatticeLayout {
 
 class AdaptiveSampler : private LatticeLayout {
  public:
+  // Pixel rows a filtering task takes, at most: a wide filter's pass along the lattice rows
+  // is done again for the rows two tasks share, and its sums are held for the task's rows.
+  static constexpr int kFilterChunk = 16;
+
   AdaptiveSampler(const SamplingSettings& s, SampleSource& source) : LatticeLayout(s), source_(source), lattice_(nx_) {}
 
   uint64_t run(float* pixels, float* depth, int imageWidth, ProgressBar* progress) {
@@ -180,11 +185,11 @@ class AdaptiveSampler : private LatticeLayout {
       int finalRow = cy1 == cellsY_ ? cy1 * cell_ : cy1 * cell_ - 1;
       int readyRows = nextPixelRow;
       while (readyRows < pixelRows && lastRowFor(readyRows) <= finalRow) ++readyRows;
-      tbb::parallel_for(nextPixelRow, readyRows, [&](int p) {
-        const size_t first = size_t(settings_.y0 + p) * imageWidth + settings_.x0;
-        filterRow(p, pixels + 4 * first, depth ? depth + first : nullptr);
-        if (progress) progress->advance();
-      });
+      tbb::parallel_for(tbb::blocked_range<int>(nextPixelRow, readyRows, kFilterChunk), [&](const tbb::blocked_range<int>& r) {
+        const size_t first = size_t(settings_.y0 + r.begin()) * imageWidth + settings_.x0;
+        filterRows(r.begin(), r.end(), pixels + 4 * first, depth ? depth + first : nullptr, size_t(imageWidth));
+        for (int p = r.begin(); progress && p < r.end(); ++p) progress->advance();
+      }, tbb::simple_partitioner());
       nextPixelRow = readyRows;
       // Keep what the next pixel rows read, and the band's lower edge, which the next band shares.
       if (nextPixelRow < pixelRows) lattice_.dropBelow(std::min(firstRowFor(nextPixelRow), cy1 * cell_));
@@ -207,9 +212,7 @@ class AdaptiveSampler : private LatticeLayout {
         sampleRow(cy, taken);
       source_.batchDone();
     }
-    const size_t width = size_t(settings_.x1 - settings_.x0);
-    for (int p = first; p < last; ++p)
-      filterRow(p, rgba + 4 * width * (p - first), depth ? depth + width * (p - first) : nullptr);
+    filterRows(first, last, rgba, depth, size_t(settings_.x1 - settings_.x0));
     return taken;
   }
 
@@ -405,6 +408,63 @@ class AdaptiveSampler : private LatticeLayout {
         const float w00 = (1 - t) * (1 - u), w10 = t * (1 - u), w01 = (1 - t) * u, w11 = t * u;
         for (int k = 0; k < kSampleValues; ++k) c[k] = w00 * c00[k] + w10 * c10[k] + w01 * c01[k] + w11 * c11[k];
         states[i] = mark;
+      }
+    }
+  }
+
+  // Pixel rows [first, last) into `rgba` (4 floats a pixel of the window's rows, rows
+  // `stride` pixels apart) and `depth` (1), if not null. A filter wider than a pixel is
+  // applied in two passes, along the lattice rows and then down the columns: its taps cost
+  // their width plus their height a pixel instead of the product (mitchell 4 x 4 at level 2:
+  // 80 instead of 256). Each lattice row's pass depends on that row alone, so the image does
+  // not depend on how the rows are cut into chunks or bands.
+  void filterRows(int first, int last, float* rgba, float* depth, size_t stride) {
+    if (int(tapsY_.size()) <= side_ && int(tapsX_.size()) <= side_) {
+      for (int p = first; p < last; ++p)
+        filterRow(p, rgba + 4 * stride * (p - first), depth ? depth + stride * (p - first) : nullptr);
+      return;
+    }
+    const int width = settings_.x1 - settings_.x0, taps = int(tapsX_.size());
+    const int jLo = std::max(0, first * side_ + firstTapY_);
+    const int jHi = std::min(windowY_, (last - 1) * side_ + firstTapY_ + int(tapsY_.size()));
+    // Along the rows: per lattice row and pixel column, the taps' weighted sums of r g b a.
+    thread_local PerThreadVector<double> across, columnWeight;
+    if (across.size() < size_t(std::max(0, jHi - jLo)) * width * 4) across.resize(size_t(jHi - jLo) * width * 4);
+    if (columnWeight.size() < size_t(width)) columnWeight.resize(size_t(width));
+    for (int px = 0; px < width; ++px) {
+      const int i0 = px * side_ + firstTapX_;
+      const int txLo = std::max(0, -i0), txHi = std::min(taps, windowX_ - i0);
+      double w = 0;
+      for (int tx = txLo; tx < txHi; ++tx) w += tapsX_[size_t(tx)];
+      columnWeight[size_t(px)] = w;
+      for (int j = jLo; j < jHi; ++j) {
+        double sum[4] = {0, 0, 0, 0};
+        const float* row = lattice_.color(i0 + txLo, j);
+        for (int tx = txLo; tx < txHi; ++tx, row += kSampleValues) {
+          const double wx = tapsX_[size_t(tx)];
+          for (int k = 0; k < 4; ++k) sum[k] += wx * row[k];
+        }
+        std::copy_n(sum, 4, &across[(size_t(j - jLo) * width + px) * 4]);
+      }
+    }
+    // Down the columns.
+    for (int p = first; p < last; ++p) {
+      float* out = rgba + 4 * stride * (p - first);
+      for (int px = 0; px < width; ++px) {
+        double sum[4] = {0, 0, 0, 0}, rowWeight = 0;
+        for (size_t ty = 0; ty < tapsY_.size(); ++ty) {
+          const int j = p * side_ + firstTapY_ + int(ty);
+          if (j < 0 || j >= windowY_) continue;
+          const double wy = tapsY_[ty];
+          const double* h = &across[(size_t(j - jLo) * width + px) * 4];
+          for (int k = 0; k < 4; ++k) sum[k] += wy * h[k];
+          rowWeight += wy;
+        }
+        const double weights = rowWeight * columnWeight[size_t(px)];
+        const float* own = lattice_.color(px * side_ + side_ / 2, p * side_ + side_ / 2);
+        for (int k = 0; k < 4; ++k)
+          out[4 * px + k] = std::fabs(weights) > 1e-12 ? static_cast<float>(sum[k] / weights) : own[k];
+        if (depth) depth[stride * (p - first) + px] = nearestDepth(px, p);
       }
     }
   }
