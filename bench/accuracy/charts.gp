@@ -62,7 +62,7 @@ unset logscale y
 set logscale x
 set key top right
 set ylabel 'sandboxed / in-process'
-set xlabel 'pixels, 100,352 triangles (a job: a band of rows, sampled, shaded and filtered)'
+set xlabel 'pixels in the image, 100,352 triangles'
 plot dir.'/sandbox.csv' using 2:(keep(6, 'resolution')) title 'total wall time' lw 2, \
      '' using 2:(keep(9, 'resolution')) title 'render phase' lw 2
 set xlabel 'triangles, 640 x 360'
