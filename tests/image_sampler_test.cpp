@@ -254,7 +254,7 @@ TEST(ImageSampler, BandsRenderedApartGiveTheWholeImageBitForBit) {
     std::vector<float> pixels(size_t(kSize) * kSize * 4, -1.0f), depth(size_t(kSize) * kSize, -1.0f);
     tbb::task_arena arena(2);
     arena.execute([&] { sampleImage(s, whole, pixels.data(), depth.data(), kSize, nullptr); });
-    for (int height : {1, 3, 7, 13}) {
+    for (int height : {1, 3, 7, 13, 20}) {  // 20: more rows than a filtering task takes
       SCOPED_TRACE(::testing::Message() << "samples " << c.minLevel << " " << c.maxLevel << ", " << c.filter
                                         << ", bands of " << height << " rows");
       FunctionSource bands(ringsAndEdge);

@@ -325,11 +325,12 @@ class AdaptiveSampler : private LatticeLayout {
           // above and below (only inside the row of `min` cells), it is looked for.
           if (k > 0 && cells[k - 1] == cells[k] - s) around[count++] = k - 1;
           if (k + 1 < cells.size() && cells[k + 1] == cells[k] + s) around[count++] = k + 1;
-          for (int64_t up : {cells[k] - int64_t(s) * nx_, cells[k] + int64_t(s) * nx_}) {
-            const int64_t row = up / nx_;
-            if (row < j0 || row >= j0 + cell_) continue;
-            auto at = std::lower_bound(cells.begin(), cells.end(), up);
-            if (at != cells.end() && *at == up) around[count++] = size_t(at - cells.begin());
+          const int64_t row = cells[k] / nx_;
+          for (int dj : {-s, s}) {
+            if (row + dj < j0 || row + dj >= j0 + cell_) continue;
+            const int64_t there = cells[k] + int64_t(dj) * nx_;
+            auto at = std::lower_bound(cells.begin(), cells.end(), there);
+            if (at != cells.end() && *at == there) around[count++] = size_t(at - cells.begin());
           }
           for (size_t a = 0; a < count; ++a) {
             const size_t m = around[a];
@@ -419,11 +420,21 @@ class AdaptiveSampler : private LatticeLayout {
   // 80 instead of 256). Each lattice row's pass depends on that row alone, so the image does
   // not depend on how the rows are cut into chunks or bands.
   void filterRows(int first, int last, float* rgba, float* depth, size_t stride) {
-    if (int(tapsY_.size()) <= side_ && int(tapsX_.size()) <= side_) {
-      for (int p = first; p < last; ++p)
-        filterRow(p, rgba + 4 * stride * (p - first), depth ? depth + stride * (p - first) : nullptr);
-      return;
+    const bool wide = int(tapsY_.size()) > side_ || int(tapsX_.size()) > side_;
+    for (int p = first; p < last; p += wide ? kFilterChunk : last - first) {
+      const int end = wide ? std::min(last, p + kFilterChunk) : last;
+      float* out = rgba + 4 * stride * (p - first);
+      float* z = depth ? depth + stride * (p - first) : nullptr;
+      if (wide)
+        filterInTwoPasses(p, end, out, z, stride);
+      else
+        for (int q = p; q < end; ++q) filterRow(q, out + 4 * stride * (q - p), z ? z + stride * (q - p) : nullptr);
     }
+  }
+
+  // filterRows for a filter wider than a pixel, at most kFilterChunk rows: their sums along
+  // the lattice rows are held at once.
+  void filterInTwoPasses(int first, int last, float* rgba, float* depth, size_t stride) {
     const int width = settings_.x1 - settings_.x0, taps = int(tapsX_.size());
     const int jLo = std::max(0, first * side_ + firstTapY_);
     const int jHi = std::min(windowY_, (last - 1) * side_ + firstTapY_ + int(tapsY_.size()));
