@@ -7,8 +7,8 @@
 // point that split traced on their shared edge differs from its corners (edges between
 // rows of `min` cells excepted): a feature caught at one cell's corner is followed into its
 // neighbours. A cell that is not split fills the finer lattice points inside it by
-// bilinear interpolation of its corners. The pixel filter then
-// gathers the lattice points of level max(0, max) around each pixel.
+// bilinear interpolation of its corners. The pixel filter then gathers the lattice points
+// of level max(0, max) around each pixel.
 //
 // A sample's position and colour depend only on its lattice point, and the order in which
 // cells are worked on is fixed (cell rows of even index, then odd, band by band): the image
