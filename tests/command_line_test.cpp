@@ -1,7 +1,11 @@
 // The `ray`-style command line: single-dash long options, unambiguous prefixes.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "cli/command_line.h"
@@ -126,6 +130,45 @@ TEST(CommandLine, TheBinaryReadsStdinAndExitsNonZeroOnErrors) {
   EXPECT_EQ(std::system("echo 'camera \"c\" end camera' | " SANDRAY_BINARY " -v 0"), 0);
   int rc = std::system("echo 'camera \"c\" bogus end camera' | " SANDRAY_BINARY " -v 0");
   EXPECT_NE(rc, 0);
+}
+
+// Run under an address-space limit, an image larger than memory is an error at its render
+// statement, not an abort, and the next render of the session is written. (AddressSanitizer
+// reserves terabytes of shadow memory and reports failed allocations itself: not there.)
+TEST(CommandLine, AnImageLargerThanMemoryIsAnErrorAndTheSessionGoesOn) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer does not throw std::bad_alloc";
+#endif
+  const std::string dir = testing::TempDir() + "sandray_oom_" + std::to_string(getpid());
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  const std::string scene = dir + "/scene.mi", image = dir + "/small.exr";
+  std::FILE* f = std::fopen(scene.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fprintf(f,
+               "options \"o\" samples 0 0 end options\n"
+               "camera \"big\" resolution 100000 100000 end camera\n"
+               "instance \"big_i\" \"big\" end instance\n"
+               "instgroup \"big_root\" \"big_i\" end instgroup\n"
+               "render \"big_root\" \"big_i\" \"o\"\n"
+               "camera \"small\" output \"rgba\" \"exr\" \"%s\" resolution 8 8 end camera\n"
+               "instance \"small_i\" \"small\" end instance\n"
+               "instgroup \"small_root\" \"small_i\" end instgroup\n"
+               "render \"small_root\" \"small_i\" \"o\"\n",
+               image.c_str());
+  std::fclose(f);
+  std::FILE* p = popen(("prlimit --as=4000000000 " SANDRAY_BINARY " -v 2 " + scene + " 2>&1").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = pclose(p);
+  ASSERT_TRUE(WIFEXITED(status)) << out;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << out;
+  EXPECT_NE(out.find(scene + ":5:1: render: not enough memory for the 100000 x 100000 image (149.0 GiB of float pixels)"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(access(image.c_str(), F_OK), 0) << out;
+  std::system(("rm -rf " + dir).c_str());
 }
 
 }  // namespace

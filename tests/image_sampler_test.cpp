@@ -111,6 +111,31 @@ TEST(ImageSampler, UniformLevelTwoAveragesSixteenStrata) {
     }
 }
 
+// A lattice row wider than the sampler's trace chunk (65,536 points) reaches the source in
+// pieces, so its per-ray buffers stay bounded, and the pixels are what one batch would give.
+TEST(ImageSampler, AWideWindowReachesTheSourceInBoundedBatches) {
+  struct LargestBatch : FunctionSource {
+    using FunctionSource::FunctionSource;
+    void sampleMany(int count, const float* xy, float* values, uint8_t* answered) override {
+      int seen = largest.load();
+      while (count > seen && !largest.compare_exchange_weak(seen, count)) {}
+      SampleSource::sampleMany(count, xy, values, answered);
+    }
+    std::atomic<int> largest{0};
+  } source([](float x, float) { return x / 4096; });
+  const int width = 4200;  // 67,200 points a lattice row at level 4
+  SamplingSettings s = settings(4, 4);
+  s.x1 = width;
+  s.y1 = 1;
+  std::vector<float> pixels(size_t(width) * 4, -1.0f);
+  tbb::task_arena arena(2);
+  arena.execute([&] { sampleImage(s, source, pixels.data(), nullptr, width, nullptr); });
+  EXPECT_EQ(source.count.load(), uint64_t(256) * width);
+  EXPECT_GT(source.largest.load(), 60000);
+  EXPECT_LE(source.largest.load(), 65536);
+  for (int x = 0; x < width; ++x) ASSERT_NEAR(pixels[size_t(x) * 4], (x + 0.5f) / 4096, 1e-6f) << x;
+}
+
 // A straight edge cannot pass through a cell whose corners all lie on one side, so refining
 // where corners differ finds every edge cell: adaptive -2..2 gives the uniform 16-sample image
 // with a fraction of the samples.

@@ -91,6 +91,12 @@ TEST(CameraModel, BadSettingsAreRejected) {
   t.worldToCamera = {};
   EXPECT_FALSE(c.configure(t, &problem));
   EXPECT_STREQ(problem, "the camera instance's transform is singular");
+  CameraSettings huge;
+  huge.xResolution = kMaxResolution + 1;
+  EXPECT_FALSE(c.configure(huge, &problem));
+  EXPECT_STREQ(problem, "the resolution may be at most 1048576 x 1048576");
+  huge.xResolution = kMaxResolution;
+  EXPECT_TRUE(c.configure(huge, &problem));
 }
 
 TEST(PixelFilter, BoxAndTriangleIntegrateToTheirAreas) {

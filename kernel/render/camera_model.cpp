@@ -58,6 +58,8 @@ bool CameraModel::configure(const CameraSettings& settings, const char** problem
     return false;
   };
   if (s_.xResolution < 1 || s_.yResolution < 1) return bad("the resolution must be at least 1 x 1");
+  if (s_.xResolution > kMaxResolution || s_.yResolution > kMaxResolution)
+    return bad("the resolution may be at most 1048576 x 1048576");
   if (!(s_.aperture > 0)) return bad("the aperture must be positive");
   if (!(s_.aspect > 0)) return bad("the aspect ratio must be positive");
   if (!s_.orthographic && !(s_.focal > 0)) return bad("the focal length must be positive");

@@ -23,6 +23,10 @@ struct Ray {
   float tfar = 0;
 };
 
+// The largest image side sandray renders: the sampler indexes up to 16 lattice points per
+// pixel side with an int, and a larger image than this could not be held anyway.
+constexpr int kMaxResolution = 1 << 20;
+
 struct CameraSettings {
   bool orthographic = false;
   float focal = 1;

@@ -156,6 +156,10 @@ class AdaptiveSampler : private LatticeLayout {
     const size_t rowBytes = size_t(nx_) * (kSampleValues * sizeof(float) + 1);
     const int rows = std::min(int(std::clamp<size_t>(kBandBytes / rowBytes, 64, 512)), std::max(64, (windowY_ + 7) / 8));
     int band = std::max(8, (rows + cell_ - 1) / cell_);
+    // However wide the window and coarse the cells, a band's lattice stays near kMaxBandBytes
+    // (two rows of cells at least): `samples -6 4` at 1920 x 1080 took 5.9 GB without this.
+    constexpr size_t kMaxBandBytes = size_t(2) << 30;
+    band = std::max(2, std::min(band, int(std::min<size_t>(kMaxBandBytes / (rowBytes * size_t(cell_)), 1 << 20))));
     band += band & 1;
     int pixelRows = settings_.y1 - settings_.y0, nextPixelRow = 0;
     for (int cy0 = 0; cy0 < cellsY_; cy0 += band) {
@@ -217,8 +221,17 @@ class AdaptiveSampler : private LatticeLayout {
   }
 
  private:
-  // Traces the points of `batch` (`pairs` lattice i j pairs) not traced yet, together.
+  // Traces the points of `batch` (`pairs` lattice i j pairs) not traced yet, together, in
+  // chunks of kTraceChunk: the source's per-ray buffers (Embree's rays and hits, 80 bytes a
+  // point) then stay small whatever the window's width (a lattice row of a 1,048,576-pixel-wide
+  // image at level 4 took 14 GB without it).
+  static constexpr size_t kTraceChunk = 65536;
   void trace(const int* batch, size_t pairs, uint64_t& taken) {
+    for (size_t first = 0; first < pairs; first += kTraceChunk)
+      traceChunk(batch + 2 * first, std::min(kTraceChunk, pairs - first), taken);
+  }
+
+  void traceChunk(const int* batch, size_t pairs, uint64_t& taken) {
     thread_local PerThreadVector<float> xy, values;
     thread_local PerThreadVector<uint8_t> answered;
     thread_local PerThreadVector<int> todo;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <optional>
 
 #include <sys/resource.h>
@@ -342,6 +343,21 @@ bool Renderer::reachesSandboxedShaders(const db::Database& db) {
 
 bool Renderer::render(const db::Database& db, const db::StoredElement& root, const db::StoredElement& cameraInstance,
                       const db::StoredElement& options, const SourceLocation& at, Messages& messages) {
+  try {
+    return renderFrame(db, root, cameraInstance, options, at, messages);
+  } catch (const std::bad_alloc&) {
+    // Whatever ran out (a BVH, the sampler's lattice, a texture), the session goes on; the
+    // next render compiles the scene afresh rather than trust a half-built one.
+    scene_.reset();
+    image_.pixels = {};
+    depth_.pixels = {};
+    messages.error(Module::Render, at, "render: out of memory; nothing is written");
+    return false;
+  }
+}
+
+bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root, const db::StoredElement& cameraInstance,
+                           const db::StoredElement& options, const SourceLocation& at, Messages& messages) {
   stats_ = RenderStatistics{};
   if (!setUpView(cameraInstance, options, at, messages)) return false;
   const CameraSettings& cs = cameraSettings_;
@@ -364,7 +380,6 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   image_.width = cs.xResolution;
   image_.height = cs.yResolution;
   image_.channels = 4;
-  image_.pixels.assign(size_t(image_.width) * image_.height * 4, 0.0f);
   const db::StoredElement* cameraElement = db.find(cameraInstance.element.item);
   std::vector<Output> outputs = outputsOf(cameraElement ? cameraElement->element : cameraInstance.element, opt);
   if (!overrides_.outputPath.empty()) {
@@ -379,7 +394,20 @@ bool Renderer::render(const db::Database& db, const db::StoredElement& root, con
   depth_.width = wantDepth ? image_.width : 0;
   depth_.height = wantDepth ? image_.height : 0;
   depth_.channels = 1;
-  depth_.pixels.assign(wantDepth ? size_t(image_.width) * image_.height : 0, 0.0f);
+  const size_t pixelCount = size_t(image_.width) * image_.height;
+  try {
+    image_.pixels.assign(pixelCount * 4, 0.0f);
+    depth_.pixels.assign(wantDepth ? pixelCount : 0, 0.0f);
+  } catch (const std::bad_alloc&) {
+    image_.pixels = {};
+    const double gib = double(pixelCount) * (wantDepth ? 5 : 4) * sizeof(float) / double(1 << 30);
+    char size[32];
+    std::snprintf(size, sizeof size, "%.1f", gib);
+    messages.error(Module::Render, at,
+                   "render: not enough memory for the " + std::to_string(image_.width) + " x " +
+                       std::to_string(image_.height) + " image (" + size + " GiB of float pixels); nothing is rendered");
+    return false;
+  }
   SamplingSettings sampling;
   sampling.minLevel = opt->min_samples;
   sampling.maxLevel = std::max(opt->min_samples, opt->max_samples);

@@ -44,6 +44,8 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
  public:
   explicit Renderer(plugins::ShaderHost& shaders);
   ~Renderer() override;
+  // Renders the camera instance's view of `root` and writes its outputs; false after an error
+  // (reported in `messages`, out of memory included: the session can go on).
   bool render(const db::Database& db, const db::StoredElement& root, const db::StoredElement& cameraInstance,
               const db::StoredElement& options, const SourceLocation& at, Messages& messages) override;
 
@@ -133,6 +135,9 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   // Binds every material and light shader the scene uses, before threads start.
   void bindShaders(const db::Database& db);
   void reportStatistics(Messages& messages, const SourceLocation& at) const;
+  // render() without its out-of-memory handling.
+  bool renderFrame(const db::Database& db, const db::StoredElement& root, const db::StoredElement& cameraInstance,
+                   const db::StoredElement& options, const SourceLocation& at, Messages& messages);
   // The camera and options of a render, the command line's overrides applied: the camera
   // model, the options copy, the pixel footprint. False after reporting.
   bool setUpView(const db::StoredElement& cameraInstance, const db::StoredElement& options, const SourceLocation& at,
