@@ -4,6 +4,7 @@ add_library(sandray_kernel STATIC
   base/files.cpp
   base/messages.cpp
   base/source_location.cpp
+  base/stack_depth.cpp
   mi/token.cpp
   mi/lexer.cpp
   mi/environment.cpp

@@ -733,6 +733,22 @@ TEST(Renderer, ReflectionDepthLimitsTheBounces) {
   }
 }
 
+// Facing mirrors under trace depths no stack holds: the ray tree is cut where its stack runs
+// out (at the same depth on every thread), the render completes and says so.
+TEST(Renderer, ARayTreeDeeperThanTheStackIsCutNotACrash) {
+  MirrorRun r("1000000 0 1000000", true);
+  ASSERT_TRUE(r.run.errors().empty()) << r.run.errors().front();
+  const render::RenderStatistics& stats = r.renderer.statistics();
+  EXPECT_EQ(stats.raysCut, 16u);  // one cut per pixel's chain of bounces
+  EXPECT_GT(stats.secondaryRays, 16u * 100);
+  EXPECT_LT(stats.secondaryRays, 16u * 100000);
+  EXPECT_EQ(stats.secondaryRays % 16, 0u);  // every pixel's chain as deep as the others
+  EXPECT_NEAR(r.red(), 0.2, 1e-6);          // 0.1 * (1 + 0.5 + 0.25 + ...)
+  bool warned = false;
+  for (const std::string& w : r.run.warnings()) warned |= w.find("rays were not traced") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
 // An edge through a pixel boundary: the box filter keeps it sharp; wider filters blend the
 // pixels next to it and leave flat regions exactly flat.
 std::vector<float> renderEdge(const std::string& filter) {

@@ -62,9 +62,21 @@ inline RTCRayHit rayHitFor(const Ray& ray) {
 // Counted per thread and added to the statistics after each row of samples: shared counters
 // per ray would make the threads fight over one cache line.
 struct RayCounters {
-  uint64_t eyeRays = 0, hits = 0, shaderCalls = 0, badSamples = 0, lightSamples = 0, shadowRays = 0, secondaryRays = 0;
+  uint64_t eyeRays = 0, hits = 0, shaderCalls = 0, badSamples = 0, lightSamples = 0, shadowRays = 0, secondaryRays = 0,
+           raysCut = 0;
   short thread = 0;  // this thread's number in the render (state->thread), set per batch
 };
 extern thread_local RayCounters tCounters;
+
+// Where the render thread's stack stood when its current eye sample began (null outside one).
+extern thread_local const char* tSampleStack;
+// A ray tree that has used this much stack since its eye sample is cut: the rays it would
+// trace next are not traced, as past the trace depths. About 900 levels of the base
+// shaders' reflections (2.3 KB a level); the same on every thread, so images do not depend
+// on which thread shades a sample. TBB's render threads have 4 MiB.
+constexpr size_t kRayTreeStackBytes = size_t(2) << 20;
+// Whatever the tree, this much of a thread's stack is kept for the shader code that runs at
+// the deepest level (and for threads with smaller stacks).
+constexpr size_t kStackReserveBytes = size_t(256) << 10;
 
 }  // namespace sandray::render

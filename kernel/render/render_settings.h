@@ -15,6 +15,7 @@ struct RenderStatistics {
   uint64_t lightSamples = 0;
   uint64_t secondaryRays = 0;
   uint64_t shadowRays = 0;
+  uint64_t raysCut = 0;       // secondary rays not traced: their ray tree outgrew the stack
   size_t meshesBuilt = 0;
   size_t triangles = 0;
   double compileSeconds = 0;  // scene compilation incl. BVH builds
@@ -37,6 +38,7 @@ inline void addShadingCounts(RenderStatistics& to, const RenderStatistics& from)
   to.lightSamples += from.lightSamples;
   to.secondaryRays += from.secondaryRays;
   to.shadowRays += from.shadowRays;
+  to.raysCut += from.raysCut;
   to.errorShaderRuns += from.errorShaderRuns;
 }
 

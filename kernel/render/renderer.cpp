@@ -19,6 +19,7 @@
 
 #include "base/cache_line_allocator.h"
 #include "base/files.h"
+#include "base/stack_depth.h"
 #include "render/pixel_filter.h"
 #include "render/ray_math.h"
 #include "render/progress_bar.h"
@@ -66,6 +67,7 @@ std::vector<Output> outputsOf(const mi::Element& camera, const miOptions* option
 }  // namespace
 
 thread_local RayCounters tCounters;
+thread_local const char* tSampleStack = nullptr;
 
 namespace {
 thread_local int tThreadIndex = -1;
@@ -89,6 +91,7 @@ struct ServicesRegistration {
 Renderer::~Renderer() = default;
 
 bool Renderer::sample(float x, float y, float values[]) {
+  tSampleStack = stackPosition();
   tCounters.thread = shadingThread();
   Ray ray = eyeCamera_->primaryRay(x, y);
   ++tCounters.eyeRays;
@@ -143,6 +146,7 @@ void Renderer::batchDone() {
     stats_.lightSamples += tCounters.lightSamples;
     stats_.shadowRays += tCounters.shadowRays;
     stats_.secondaryRays += tCounters.secondaryRays;
+    stats_.raysCut += tCounters.raysCut;
   }
   const short thread = tCounters.thread;
   tCounters = RayCounters{};
@@ -151,6 +155,7 @@ void Renderer::batchDone() {
 
 void Renderer::sampleMany(int count, const float* xy, float* values, uint8_t* answered) {
   if (!lens_.empty()) return SampleSource::sampleMany(count, xy, values, answered);
+  tSampleStack = stackPosition();
   tCounters.thread = shadingThread();
   // Eye rays of neighbouring samples are coherent: Embree traces them together as packets.
   thread_local PerThreadVector<RTCRayHit> hits;
@@ -485,6 +490,11 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
     return false;
   }
   if (stats_.degraded) ++degradedRenders_;
+  if (stats_.raysCut)
+    messages.warning(Module::Render, at,
+                     std::to_string(stats_.raysCut) +
+                         " rays were not traced: their ray trees grew deeper than a render thread's stack holds "
+                         "(about 900 levels of reflection or refraction); lower the trace depth");
   if (stats_.badSamples) {
     std::string from;
     for (const plugins::ShaderHost::NonFinite& n : shaders_.takeNonFiniteResults())
