@@ -25,6 +25,16 @@ struct mib_geo_instance_mlist_params {
  * derivatives are five vectors added in that order, so vertex k's vectors are 5k .. 5k + 4. */
 struct vertex_data { double p[3], n[3], uv[2], du[3], dv[3]; };
 
+/* Subdivisions above this are clamped with a warning: (u + 1)(v + 1) vertices of five vectors
+ * each must index as int, and 8192 x 8192 is 67 million vertices (about 4 GB of vectors). */
+#define MAX_SUBDIV 8192
+
+static int clamp_subdiv(const char* parameter, int n) {
+    if (n <= MAX_SUBDIV) return n;
+    mi_warning("%s %d is more than %d; %d is used", parameter, n, MAX_SUBDIV, MAX_SUBDIV);
+    return MAX_SUBDIV;
+}
+
 static int vertex(int* count, const struct vertex_data* d) {
     miVector p, n, t, du, dv;
     int k = (*count)++;
@@ -166,6 +176,8 @@ DLLEXPORT miBoolean mib_geo_sphere(miTag* result, miState* state, struct mib_geo
     (void)state;
     if (u < 3) u = 8;
     if (v < 2) v = 8;
+    u = clamp_subdiv("u_subdiv", u);
+    v = clamp_subdiv("v_subdiv", v);
     begin();
     first = grid(&count, u, v, sphere_point, 0);
     vertices(count);
@@ -196,6 +208,8 @@ DLLEXPORT miBoolean mib_geo_cone(miTag* result, miState* state, struct mib_geo_c
     (void)state;
     if (u < 3) u = 8;
     if (v < 1) v = 8;
+    u = clamp_subdiv("u_subdiv", u);
+    v = clamp_subdiv("v_subdiv", v);
     begin();
     first = grid(&count, u, v, cone_point, 0);
     if (capped) {
@@ -227,6 +241,8 @@ DLLEXPORT miBoolean mib_geo_cylinder(miTag* result, miState* state, struct mib_g
     (void)state;
     if (u < 3) u = 8;
     if (v < 1) v = 1;
+    u = clamp_subdiv("u_subdiv", u);
+    v = clamp_subdiv("v_subdiv", v);
     begin();
     first = grid(&count, u, v, cylinder_point, 0);
     if (bottom_capped) {
@@ -320,6 +336,8 @@ DLLEXPORT miBoolean mib_geo_torus(miTag* result, miState* state, struct mib_geo_
     if (shape.thickness == 0) shape.thickness = 1;
     if (u < 3) u = 32;
     if (v < 3) v = 32;
+    u = clamp_subdiv("uSpans", u);
+    v = clamp_subdiv("vSpans", v);
     begin();
     first = grid(&count, u, v, torus_point, &shape);
     vertices(count);

@@ -58,6 +58,14 @@ void GeometryEdit::fail(const std::string& what) {
   if (building_) building_->broken = true;
 }
 
+void GeometryEdit::outOfMemory() {
+  if (outOfMemory_) return;
+  outOfMemory_ = true;
+  building_.reset();
+  results_.clear();
+  messages_.error(Module::Plugins, at_, "geometry shader: out of memory; what it made is dropped");
+}
+
 std::string GeometryEdit::nameFor(const char* name, const char* kind) {
   if (name && *name) return scope_ + name;
   return scope_ + kind + std::to_string(++anonymous_);
@@ -396,9 +404,9 @@ bool GeometryEdit::addResult(miTag* result, db::Tag item) {
 }
 
 db::Tag GeometryEdit::finish(const std::string& groupName) {
-  if (building_) fail("the shader returned inside an unfinished element; it is dropped");
+  if (building_ && !outOfMemory_) fail("the shader returned inside an unfinished element; it is dropped");
   building_.reset();
-  if (results_.empty()) return db::kNullTag;
+  if (outOfMemory_ || results_.empty()) return db::kNullTag;
   mi::Element group;
   group.kind = mi::ElementKind::Instgroup;
   group.name = groupName;

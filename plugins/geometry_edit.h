@@ -77,6 +77,10 @@ class GeometryEdit {
   std::string scoped(const std::string& name) const { return scope_ + name; }
   // Reports a misuse of the API by the running shader.
   void fail(const std::string& what);
+  // Memory ran out in an API call: the element being built is freed, the shader's results are
+  // dropped, and it is reported once; the shader's later calls should fail (ranOutOfMemory).
+  void outOfMemory();
+  bool ranOutOfMemory() const { return outOfMemory_; }
 
  private:
   enum class Kind { Object, Instance, Instgroup };
@@ -99,6 +103,7 @@ class GeometryEdit {
   std::vector<db::Tag> results_;
   std::vector<std::string> defined_;
   int anonymous_ = 0;
+  bool outOfMemory_ = false;
 };
 
 }  // namespace sandray::plugins

@@ -132,42 +132,94 @@ TEST(CommandLine, TheBinaryReadsStdinAndExitsNonZeroOnErrors) {
   EXPECT_NE(rc, 0);
 }
 
-// Run under an address-space limit, an image larger than memory is an error at its render
+// What the binary printed and how it exited, run under an address-space limit on a scene.
+struct LimitedRun {
+  std::string out;
+  int status = -1;
+};
+
+LimitedRun runUnderMemoryLimit(const std::string& scene, const std::string& options) {
+  LimitedRun r;
+  std::FILE* p = popen(("prlimit --as=1500000000 " SANDRAY_BINARY " " + options + " " + scene + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
+  r.status = pclose(p);
+  return r;
+}
+
+// A scene of two renders, `first` and then an 8 x 8 image written to `image`.
+std::string writeTwoRenders(const std::string& dir, const std::string& first, const std::string& image) {
+  const std::string scene = dir + "/scene.mi";
+  std::FILE* f = std::fopen(scene.c_str(), "w");
+  if (!f) return scene;
+  std::fprintf(f,
+               "%s"
+               "camera \"small\" output \"rgba\" \"exr\" \"%s\" resolution 8 8 end camera\n"
+               "instance \"small_i\" \"small\" end instance\n"
+               "instgroup \"small_root\" \"small_i\" end instgroup\n"
+               "render \"small_root\" \"small_i\" \"o\"\n",
+               first.c_str(), image.c_str());
+  std::fclose(f);
+  return scene;
+}
+
+std::string scratchFolder(const char* name) {
+  const std::string dir = testing::TempDir() + name + std::to_string(getpid());
+  std::system(("mkdir -p " + dir).c_str());
+  return dir;
+}
+
+// Under an address-space limit, an image larger than memory is an error at its render
 // statement, not an abort, and the next render of the session is written. (AddressSanitizer
 // reserves terabytes of shadow memory and reports failed allocations itself: not there.)
 TEST(CommandLine, AnImageLargerThanMemoryIsAnErrorAndTheSessionGoesOn) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "AddressSanitizer does not throw std::bad_alloc";
 #endif
-  const std::string dir = testing::TempDir() + "sandray_oom_" + std::to_string(getpid());
-  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
-  const std::string scene = dir + "/scene.mi", image = dir + "/small.exr";
-  std::FILE* f = std::fopen(scene.c_str(), "w");
-  ASSERT_NE(f, nullptr);
-  std::fprintf(f,
-               "options \"o\" samples 0 0 end options\n"
-               "camera \"big\" resolution 100000 100000 end camera\n"
-               "instance \"big_i\" \"big\" end instance\n"
-               "instgroup \"big_root\" \"big_i\" end instgroup\n"
-               "render \"big_root\" \"big_i\" \"o\"\n"
-               "camera \"small\" output \"rgba\" \"exr\" \"%s\" resolution 8 8 end camera\n"
-               "instance \"small_i\" \"small\" end instance\n"
-               "instgroup \"small_root\" \"small_i\" end instgroup\n"
-               "render \"small_root\" \"small_i\" \"o\"\n",
-               image.c_str());
-  std::fclose(f);
-  std::FILE* p = popen(("prlimit --as=4000000000 " SANDRAY_BINARY " -v 2 " + scene + " 2>&1").c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = pclose(p);
-  ASSERT_TRUE(WIFEXITED(status)) << out;
-  EXPECT_EQ(WEXITSTATUS(status), 1) << out;
-  EXPECT_NE(out.find(scene + ":5:1: render: not enough memory for the 100000 x 100000 image (149.0 GiB of float pixels)"),
+  const std::string dir = scratchFolder("sandray_oom_image_"), image = dir + "/small.exr";
+  const std::string scene = writeTwoRenders(dir,
+                                            "options \"o\" samples 0 0 end options\n"
+                                            "camera \"big\" resolution 100000 100000 end camera\n"
+                                            "instance \"big_i\" \"big\" end instance\n"
+                                            "instgroup \"big_root\" \"big_i\" end instgroup\n"
+                                            "render \"big_root\" \"big_i\" \"o\"\n",
+                                            image);
+  LimitedRun r = runUnderMemoryLimit(scene, "-v 2");
+  ASSERT_TRUE(WIFEXITED(r.status)) << r.out;
+  EXPECT_EQ(WEXITSTATUS(r.status), 1) << r.out;
+  EXPECT_NE(r.out.find(scene + ":5:1: render: not enough memory for the 100000 x 100000 image (149.0 GiB of float pixels)"),
             std::string::npos)
-      << out;
-  EXPECT_EQ(access(image.c_str(), F_OK), 0) << out;
+      << r.out;
+  EXPECT_EQ(access(image.c_str(), F_OK), 0) << r.out;
+  std::system(("rm -rf " + dir).c_str());
+}
+
+// A geometry shader whose mi_api_* calls run out of memory gets a refusal, not an exception
+// through its C frames: the render reports it, its geometry is dropped, the session goes on.
+TEST(CommandLine, AGeometryShaderOutOfMemoryIsRefusedAndReported) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer does not throw std::bad_alloc";
+#endif
+  const std::string dir = scratchFolder("sandray_oom_geometry_"), image = dir + "/small.exr";
+  const std::string scene = writeTwoRenders(dir,
+                                            "link \"test_shaders.so\"\n"
+                                            "$include \"" SANDRAY_TEST_SHADER_SOURCE "/test_shaders.mi\"\n"
+                                            "options \"o\" samples 0 0 end options\n"
+                                            "camera \"c\" resolution 8 8 end camera\n"
+                                            "instance \"c_i\" \"c\" end instance\n"
+                                            "instance \"g\" geometry \"t_geo_flood\" () end instance\n"
+                                            "instgroup \"root\" \"c_i\" \"g\" end instgroup\n"
+                                            "render \"root\" \"c_i\" \"o\"\n",
+                                            image);
+  LimitedRun r = runUnderMemoryLimit(scene, "-v 5 -sandbox off -L " SANDRAY_TEST_SHADER_DIR);
+  ASSERT_TRUE(WIFEXITED(r.status)) << r.out;
+  EXPECT_EQ(WEXITSTATUS(r.status), 1) << r.out;
+  EXPECT_NE(r.out.find(scene + ":6:1: geometry shader: out of memory; what it made is dropped"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("t_geo_flood: refused after"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("a call after the refusal succeeded"), std::string::npos) << r.out;
+  EXPECT_EQ(access(image.c_str(), F_OK), 0) << r.out;
   std::system(("rm -rf " + dir).c_str());
 }
 

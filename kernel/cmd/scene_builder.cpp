@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <new>
 #include <stdexcept>
 
 #include "cmd/geometry_shaders.h"
@@ -233,9 +234,16 @@ void SceneBuilder::render(const std::string& root, const std::string& cameraInst
   const db::StoredElement *r = nullptr, *c = nullptr, *o = nullptr;
   if (!checkRenderArguments(root, cameraInstance, options, at, r, c, o)) return;
   if (renderer_) {
-    if (!runGeometryShaders(db_, shaders_, *r, static_cast<miCamera*>(shaders_.views().camera(c->tag)),
-                            static_cast<miOptions*>(shaders_.views().options(o->tag)), sandboxedCalls_, messages_))
+    // What geometry shaders make is defined here, outside the renderer's own out-of-memory
+    // handling: running out while defining it fails this render, not the session.
+    try {
+      if (!runGeometryShaders(db_, shaders_, *r, static_cast<miCamera*>(shaders_.views().camera(c->tag)),
+                              static_cast<miOptions*>(shaders_.views().options(o->tag)), sandboxedCalls_, messages_))
+        return;
+    } catch (const std::bad_alloc&) {
+      messages_.error(Module::Render, at, "render: out of memory running the geometry shaders; nothing is rendered");
       return;
+    }
     renderer_->render(db_, *r, *c, *o, at, messages_);
     return;
   }

@@ -54,6 +54,26 @@ DLLEXPORT miBoolean t_geo_nothing(miTag* result, miState* state, void* p) {
     return miTRUE;
 }
 
+DLLEXPORT int t_geo_flood_version(void) { return 1; }
+
+/* Adds vectors to an object until the API refuses one (memory runs out: run it under an
+ * address-space limit; it stops at 400 million, 4.8 GB, regardless), then checks that the
+ * calls after the refusal fail too. */
+DLLEXPORT miBoolean t_geo_flood(miTag* result, miState* state, void* p) {
+    miVector v = {1, 2, 3};
+    long added = 0;
+    (void)result;
+    (void)state;
+    (void)p;
+    mi_api_object_begin(mi_mem_strdup("flood"));
+    mi_api_object_group_begin(0.0);
+    while (added < 400000000L && mi_api_vector_xyz_add(&v)) ++added;
+    if (mi_api_vector_xyz_add(&v) || mi_api_object_group_end() || mi_api_object_end())
+        mi_error("a call after the refusal succeeded");
+    mi_info("refused after %ld vectors", added);
+    return miTRUE;
+}
+
 DLLEXPORT int t_geo_crash_version(void) { return 1; }
 
 /* Makes half an object, then dies of a segmentation fault: in a sandbox worker the render
