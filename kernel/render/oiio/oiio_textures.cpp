@@ -35,7 +35,14 @@ bool lookup(TextureSystem& system, const std::string& file, float s, float t, co
   // OpenImageIO's t runs down from the top row; mental ray's up from the bottom.
   TextureCache::Footprint f = footprint ? *footprint : TextureCache::Footprint{};
   bool ok = ts->texture(OIIO::ustring(file), options, s, 1.0f - t, f.dsdx, -f.dtdx, f.dsdy, -f.dtdy, channels, out);
-  if (!ok) error = ts->geterror();
+  if (!ok) {
+    // A file that breaks off inside its pixels leaves the reason in OpenImageIO's global
+    // error, not the texture system's (which OpenImageIO would print at exit otherwise).
+    error = ts->geterror();
+    std::string global = OIIO::geterror();
+    if (error.empty()) error = global;
+    if (error.empty()) error = "OpenImageIO gives no reason (a damaged or truncated file?)";
+  }
   return ok;
 }
 
