@@ -171,6 +171,7 @@ DLLEXPORT miBoolean mib_glossy_reflection(miColor* result, miState* state, struc
             state->normal = normal;
             state->dot_nd = dot_nd;
             if (mi_vector_dot(&dir, &normal) <= 0) continue; /* below the surface: nothing */
+            base_black(&c); /* a trace that fails (past the trace depth) leaves c as it was */
             keep = mi_trace_reflection(&c, state, &dir) && state->child && state->child->dist > 0
                        ? fade(&lobe, state->child->dist)
                        : 0;

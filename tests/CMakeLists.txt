@@ -68,6 +68,12 @@ if(VALGRIND AND NOT SANDRAY_SANITIZE AND NOT SANDRAY_FUZZ)
   target_link_libraries(image_sampler_reads_check PRIVATE TBB::tbb sandray::warnings)
   add_test(NAME ImageSampler.ReadsNoValueItDidNotWrite
            COMMAND ${VALGRIND} -q --error-exitcode=9 $<TARGET_FILE:image_sampler_reads_check>)
+  # The base shaders that trace, when their traces fail (trace depth 0): no colour a failed
+  # trace left unwritten is read (mib_glossy_reflection read one, which came out NaN at times).
+  add_test(NAME BaseShaders.ReadNothingAFailedTraceLeftUnwritten
+           COMMAND ${VALGRIND} -q --error-exitcode=9 $<TARGET_FILE:sandray> -v 2 -threads 1
+                   -L $<TARGET_FILE_DIR:base> -I ${PROJECT_SOURCE_DIR}/base_shaders
+                   ${CMAKE_CURRENT_SOURCE_DIR}/valgrind/tracing_shaders_past_trace_depth.mi)
 endif()
 
 # Tests that need OpenImageIO (image output, the renderer) live in their own binary:
