@@ -751,7 +751,7 @@ TEST(Renderer, ARayTreeDeeperThanTheStackIsCutNotACrash) {
 
 // An edge through a pixel boundary: the box filter keeps it sharp; wider filters blend the
 // pixels next to it and leave flat regions exactly flat.
-std::vector<float> renderEdge(const std::string& filter) {
+std::vector<float> renderEdge(const std::string& filter, std::vector<std::string>* warnings = nullptr) {
   RenderSession session;
   SceneRun& run = session.run;
   render::Renderer& renderer = session.renderer;
@@ -767,7 +767,23 @@ std::vector<float> renderEdge(const std::string& filter) {
   EXPECT_TRUE(run.errors().empty()) << run.errors().front();
   std::vector<float> row;
   for (int x = 0; x < 16; ++x) row.push_back(renderer.image().pixels[(size_t(1) * 16 + x) * 4]);
+  if (warnings) *warnings = run.warnings();
   return row;
+}
+
+// A filter of absurd size is clamped with a warning (its taps were computed by converting
+// 1e30 to int), and the image is the widest filter's: a blur of the whole edge.
+TEST(Renderer, FilterSizesBeyondTheLimitAreClamped) {
+  std::vector<std::string> warnings;
+  std::vector<float> huge = renderEdge("filter gauss 1e30 -2", &warnings);
+  ASSERT_EQ(warnings.size(), 3u);  // the third: the camera has no output
+  EXPECT_NE(warnings[0].find("the filter's width 1e+30 is outside 0 .. 64 pixels: 64 is used"), std::string::npos)
+      << warnings[0];
+  EXPECT_NE(warnings[1].find("the filter's height -2 is outside 0 .. 64 pixels: 1 is used"), std::string::npos)
+      << warnings[1];
+  std::vector<float> widest = renderEdge("filter gauss 64 1");
+  for (int x = 0; x < 16; ++x) EXPECT_FLOAT_EQ(huge[x], widest[x]) << x;
+  EXPECT_GT(huge[0], 0.1f);  // the edge's light reaches across the 16-pixel image
 }
 
 TEST(Renderer, PixelFiltersBlendOnlyAcrossEdges) {

@@ -13,6 +13,9 @@ struct PixelFilter {
   FilterKind kind = FilterKind::Box;
   float width = 1;   // full support in pixels
   float height = 1;
+  // The widest support the renderer takes (wider ones are clamped, with a warning): far
+  // beyond any filter's use, and a wider one would only blur the whole image slowly.
+  static constexpr float kMaxSize = 64;
 
   // mental ray's default widths: box 1, triangle 2, gauss 3, mitchell 4, lanczos 4.
   static PixelFilter named(const std::string& name, bool* known);

@@ -439,6 +439,16 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
     if (f->args.size() > 1) sampling.filter.width = sampling.filter.height = static_cast<float>(f->args[1].number);
     if (f->args.size() > 2) sampling.filter.height = static_cast<float>(f->args[2].number);
   }
+  for (float* size : {&sampling.filter.width, &sampling.filter.height})
+    if (!(*size > 0 && *size <= PixelFilter::kMaxSize)) {
+      const float to = *size > PixelFilter::kMaxSize ? PixelFilter::kMaxSize : 1;
+      char said[96];
+      std::snprintf(said, sizeof said, "the filter's %s %g is outside 0 .. %g pixels: %g is used",
+                    size == &sampling.filter.width ? "width" : "height", double(*size), double(PixelFilter::kMaxSize),
+                    double(to));
+      messages.warning(Module::Render, at, said);
+      *size = to;
+    }
   // Every sample is keyed by its position: the image does not depend on the number of threads.
   const int threads = threads_ > 0 ? threads_ : tbb::this_task_arena::max_concurrency();
   // TBB gives an arena no more threads than the machine's concurrency unless told otherwise
