@@ -29,6 +29,7 @@
 #include "sandbox/futex_word.h"
 #include "sandbox/lockdown.h"
 #include "sandbox/refused_opens.h"
+#include "sandbox/scene_snapshot.h"
 #include "sandbox/worker_channel.h"
 
 using namespace sandray;
@@ -301,7 +302,7 @@ int main(int argc, char** argv) {
     session.shaders().quarantine(text(channel.quarantined[i], sizeof channel.quarantined[i]));
   // 4. The scene's elements and libraries: shader code loads and runs only now (a `call`
   // statement at the end of the snapshot runs as it is read).
-  session.parseText(std::string(base + channel.snapshotOffset, channel.snapshotSize), "<sandbox snapshot>");
+  session.parseText(std::string(base + channel.snapshotOffset, channel.snapshotSize), kSnapshotName);
   if (callOnly && channel.geometryOnly) {
     std::string made;
     if (!runGeometryShaderOf(text(channel.geometryInstance, sizeof channel.geometryInstance), session, made, problem))

@@ -252,7 +252,7 @@ std::unique_ptr<render::SandboxedShading> WorkerPool::begin(const render::Sandbo
 void WorkerPool::describeScene(const db::Database& db, const std::map<db::Tag, std::string>& textureFiles,
                                int verbosity, WorkerLaunch& launch) const {
   launch.workerPath = settings_.workerPath;
-  launch.snapshot = writeSceneSnapshot(db, libraries_, textureFiles);
+  launch.snapshot = writeSceneSnapshot(db, libraries_, textureFiles, &launch.snapshotLines);
   std::set<std::string> folders(std::begin(kSystemFolders), std::end(kSystemFolders));
   for (const plugins::LinkedLibraryFile& l : libraries_.libraries()) folders.insert(folderOf(l.canonical));
   for (const auto& [tag, file] : textureFiles)
@@ -283,6 +283,7 @@ WorkerLaunch WorkerPool::oneOffLaunch(const db::Database& db, int verbosity) con
 bool WorkerPool::runCall(const db::Database& db, const std::string& statement, const SourceLocation& at,
                          Messages& messages) {
   WorkerLaunch launch = oneOffLaunch(db, messages.level());
+  launch.snapshotLines.mark(nextLineOf(launch.snapshot), at);
   launch.snapshot += statement;
   WorkerProcess worker;
   WorkerFailure failure;

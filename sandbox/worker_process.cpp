@@ -92,6 +92,7 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   // A fresh block for every incarnation: nothing a dead worker left behind is reused.
   blockName_ = "/sandray-worker-" + std::to_string(getpid()) + "-" + std::to_string(gBlocks.fetch_add(1));
   slots_ = std::clamp<uint32_t>(launch.slots, 1, kMaxSlots);
+  snapshotLines_ = launch.snapshotLines;
   shadingThreads_ = std::clamp<uint32_t>(launch.shadingThreads, 1, slots_);
   sequence_.assign(slots_, 0);
   const size_t header = channelBytes(slots_, 0);
@@ -456,7 +457,7 @@ void WorkerProcess::drainMessages(Messages& messages, bool all) {
       auto severity = static_cast<Severity>(std::max(1, field[0][0] - '0'));
       if (!field[2].empty()) who += " [" + field[2].substr(field[2].rfind('/') + 1) + "]";
       messages.report(severity, Module::Sandbox, SourceLocation{},
-                      who + ": " + (field[3].empty() ? "" : field[3] + ": ") + line.substr(from));
+                      who + ": " + (field[3].empty() ? "" : snapshotLines_.translate(field[3]) + ": ") + line.substr(from));
     } else {
       messages.warning(Module::Sandbox, SourceLocation{}, who + " printed: " + line);
     }

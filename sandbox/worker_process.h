@@ -15,6 +15,7 @@
 
 #include "base/messages.h"
 #include "sandbox/outcome.h"
+#include "sandbox/scene_snapshot.h"
 #include "sandbox/worker_channel.h"
 
 namespace sandray::sandbox {
@@ -23,6 +24,7 @@ namespace sandray::sandbox {
 struct WorkerLaunch {
   std::string workerPath;        // the sandray-worker executable
   std::string snapshot;          // the scene (scene_snapshot.h)
+  SnapshotLines snapshotLines;   // where its elements were defined, for the worker's messages
   std::string readableFolders;   // one per line
   std::string arenaName;
   uint64_t arenaRoot = 0;
@@ -102,6 +104,7 @@ class WorkerProcess {
   pid_t startedAs_ = 0;  // its pid, for its messages (pid_ is -1 once it is reaped)
   int messagesFd_ = -1;
   std::string pending_;  // a partial line from the worker
+  SnapshotLines snapshotLines_;
   size_t forwarded_ = 0;  // lines passed on to the host's messages
   std::string blockName_;
   void* block_ = nullptr;

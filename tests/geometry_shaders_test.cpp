@@ -273,6 +273,20 @@ TEST(GeometryShaders, SandboxedOnesRunInAWorkerAndGiveTheSameImage) {
   EXPECT_EQ(here.renderer.image().pixels, worker.renderer.image().pixels);
 }
 
+// A worker's messages about the scene name where the user wrote it, not the snapshot the
+// worker read: the misuses of t_geo_misuse at the instance's own file:line:column.
+TEST(GeometryShaders, ASandboxedOnesMessagesNameTheSceneFileNotTheSnapshot) {
+  TopView v("instance \"g\" geometry \"t_geo_misuse\" () material \"white\" end instance\n", "\"g\"", 3,
+            Shading::Sandboxed);
+  const std::string at = v.run.db().find("g")->element.location.str();
+  ASSERT_FALSE(at.empty());
+  std::string all;
+  for (const std::string& e : v.run.errors()) all += e + "\n";
+  EXPECT_NE(all.find(at + ": geometry shader: mi_api_object_group_begin outside an object"), std::string::npos)
+      << at << "\nin:\n" << all;
+  EXPECT_EQ(all.find("<sandbox snapshot>"), std::string::npos) << all;
+}
+
 TEST(GeometryShaders, ASandboxedOneThatCrashesFailsTheRenderWithAReportAndLeavesNothingBehind) {
   TopView v("instance \"g\" geometry \"t_geo_crash\" () material \"white\" end instance\n", "\"g\"", 3,
             Shading::Sandboxed);
