@@ -1050,38 +1050,46 @@ TEST(Renderer, ImageTexturesAreLookedUpAtTheTextureCoordinates) {
   std::remove(file.c_str());
 }
 
-// A texture file that breaks off inside its pixels: one error that names it and gives a
-// reason, magenta where it is looked up, and the render completes.
+// A texture file that breaks off inside its pixels: one error that names it and gives
+// OpenImageIO's reason, magenta where it is looked up, and the render completes. Only the
+// thread that read the file gets the reason; the others' lookups fail without one, and
+// whichever came first used to be reported (with nothing after "cannot read ...: "; that
+// rule failed this test in about one run of three, the race being rare in so small a scene).
+// (An EXR: OpenImageIO 2.4's PNG reader leaks its error string when a file breaks off.)
 TEST(Renderer, ATruncatedTextureFileIsReportedWithAReason) {
   render::ImageBuffer image;
   image.width = image.height = 64;
   image.pixels.assign(size_t(64) * 64 * 4, 0.25f);
-  render::OutputSettings out;
-  out.dataType = "rgba";
-  out.path = "/tmp/sandray_truncated_" + std::to_string(::getpid()) + ".png";
-  std::string error;
-  ASSERT_TRUE(render::writeImage(image, out, error)) << error;
-  ASSERT_EQ(::truncate(out.path.c_str(), 100), 0);  // the header survives, the pixels do not
-  RenderSession session;
-  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
-                   "options \"opt\" samples 0 0 end options\n"
-                   "camera \"cam\" focal infinity aperture 2 aspect 1 resolution 2 2 end camera\n"
-                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
-                   "color texture \"cut\" \"" + out.path + "\"\n"
-                   "material \"m\" \"t_tex\" (\"tex\" \"cut\") end material\n"
-                   "object \"quad\" group -1 -1 0 1 -1 0 1 1 0 -1 1 0  0 0 0 1 0 0 1 1 0 0 1 0\n"
-                   "  v 0 t 4 v 1 t 5 v 2 t 6 v 3 t 7 c 0 1 2 3 end group end object\n"
-                   "instance \"q\" \"quad\" material \"m\" end instance\n"
-                   "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
-                   "render \"root\" \"cam_i\" \"opt\"\n");
-  std::vector<std::string> errors = session.run.errors();
-  ASSERT_EQ(errors.size(), 1u);
-  const std::string said = "t.mi:6:1: texture \"cut\": cannot read \"" + out.path + "\": ";
-  EXPECT_EQ(errors[0].rfind(said, 0), 0u) << errors[0];
-  EXPECT_GT(errors[0].size(), said.size() + 10) << errors[0];  // a reason follows
-  EXPECT_FLOAT_EQ(session.renderer.image().pixels[0], 1.0f);   // magenta
-  EXPECT_FLOAT_EQ(session.renderer.image().pixels[1], 0.0f);
-  std::remove(out.path.c_str());
+  // A file of its own each time (OpenImageIO remembers a broken file for the process): the
+  // render threads race for each.
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    render::OutputSettings out;
+    out.dataType = "rgba";
+    out.path = "/tmp/sandray_truncated_" + std::to_string(::getpid()) + "_" + std::to_string(attempt) + ".exr";
+    std::string error;
+    ASSERT_TRUE(render::writeImage(image, out, error)) << error;
+    ASSERT_EQ(::truncate(out.path.c_str(), 400), 0);  // the header survives, the pixels do not
+    RenderSession session;
+    session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                     "options \"opt\" samples 0 0 end options\n"
+                     "camera \"cam\" focal infinity aperture 2 aspect 1 resolution 128 128 end camera\n"
+                     "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+                     "color texture \"cut\" \"" + out.path + "\"\n"
+                     "material \"m\" \"t_tex\" (\"tex\" \"cut\") end material\n"
+                     "object \"quad\" group -1 -1 0 1 -1 0 1 1 0 -1 1 0  0 0 0 1 0 0 1 1 0 0 1 0\n"
+                     "  v 0 t 4 v 1 t 5 v 2 t 6 v 3 t 7 c 0 1 2 3 end group end object\n"
+                     "instance \"q\" \"quad\" material \"m\" end instance\n"
+                     "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
+                     "render \"root\" \"cam_i\" \"opt\"\n");
+    std::vector<std::string> errors = session.run.errors();
+    ASSERT_EQ(errors.size(), 1u);
+    const std::string said = "t.mi:6:1: texture \"cut\": cannot read \"" + out.path + "\": ";
+    EXPECT_EQ(errors[0].rfind(said, 0), 0u) << errors[0];
+    EXPECT_NE(errors[0].find("Unexpected end of file", said.size()), std::string::npos) << errors[0];
+    EXPECT_FLOAT_EQ(session.renderer.image().pixels[0], 1.0f);   // magenta
+    EXPECT_FLOAT_EQ(session.renderer.image().pixels[1], 0.0f);
+    std::remove(out.path.c_str());
+  }
 }
 
 }  // namespace

@@ -493,6 +493,7 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
       sampleImage(sampling, *this, image_.pixels.data(), depth, image_.width, &progress);
   });
   eyeCamera_ = nullptr;
+  reportTexturesFailedWithoutAReason();
   progress.finish();
   stats_.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - renderStart).count();
   if (sandboxed && !sandboxed->finish(stats_, messages)) {

@@ -195,7 +195,12 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   TextureCache textures_;
   std::mutex textureLock_;  // shader textures bound on first use, missing files reported once
   std::map<db::Tag, plugins::BoundList> textureShaders_;
-  std::map<db::Tag, bool> textureFailed_;
+  // Image textures that failed in this render: reported (with OpenImageIO's reason, which only
+  // the thread that read the file gets), or failed without a reason so far (the other
+  // threads' lookups of the broken file): reported at the render's end if no reason came.
+  enum class TextureFailure { Unreported, Reported };
+  std::map<db::Tag, TextureFailure> textureFailed_;
+  void reportTexturesFailedWithoutAReason();
   // Image textures: their files resolved once per render (read-only while it runs), and the
   // version each had at the last render, to notice `touch` and incremental changes.
   struct TextureFile {

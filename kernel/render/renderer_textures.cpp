@@ -81,8 +81,9 @@ bool Renderer::lookupTexture(unsigned tag, void* stateIn, const float* coord, in
   if (textures_.lookup(file, coord[0], coord[1], footprint, channels, out, error)) return true;
   {
     std::lock_guard<std::mutex> guard(textureLock_);
-    if (!textureFailed_[tag] && messages_) {
-      textureFailed_[tag] = true;
+    auto [failed, first] = textureFailed_.emplace(tag, TextureFailure::Unreported);
+    if (!error.empty() && failed->second == TextureFailure::Unreported && messages_) {
+      failed->second = TextureFailure::Reported;
       messages_->error(Module::Image, e->element.location,
                        "texture \"" + e->element.name + "\": cannot read \"" + file + "\": " + error);
     }
@@ -90,6 +91,19 @@ bool Renderer::lookupTexture(unsigned tag, void* stateIn, const float* coord, in
   const float magenta[4] = {1, 0, 1, 1};  // visible, so that a missing texture is noticed
   for (int k = 0; k < channels; ++k) out[k] = magenta[k < 4 ? k : 3];
   return false;
+}
+
+void Renderer::reportTexturesFailedWithoutAReason() {
+  std::lock_guard<std::mutex> guard(textureLock_);
+  for (auto& [tag, failure] : textureFailed_) {
+    const db::StoredElement* e = db_ ? db_->get(tag) : nullptr;
+    auto file = textureFiles_.find(tag);
+    if (failure == TextureFailure::Reported || !e || file == textureFiles_.end() || !messages_) continue;
+    failure = TextureFailure::Reported;
+    messages_->error(Module::Image, e->element.location,
+                     "texture \"" + e->element.name + "\": cannot read \"" + file->second.path +
+                         "\": OpenImageIO gives no reason (a damaged or truncated file?)");
+  }
 }
 
 }  // namespace sandray::render

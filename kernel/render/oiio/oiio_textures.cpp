@@ -38,10 +38,11 @@ bool lookup(TextureSystem& system, const std::string& file, float s, float t, co
   if (!ok) {
     // A file that breaks off inside its pixels leaves the reason in OpenImageIO's global
     // error, not the texture system's (which OpenImageIO would print at exit otherwise).
+    // Either is empty on the threads that did not read the file: the renderer waits for one
+    // that gives a reason (renderer_textures.cpp).
     error = ts->geterror();
     std::string global = OIIO::geterror();
     if (error.empty()) error = global;
-    if (error.empty()) error = "OpenImageIO gives no reason (a damaged or truncated file?)";
   }
   return ok;
 }
