@@ -196,7 +196,8 @@ TEST(CommandLine, AnImageLargerThanMemoryIsAnErrorAndTheSessionGoesOn) {
 }
 
 // A geometry shader whose mi_api_* calls run out of memory gets a refusal, not an exception
-// through its C frames: the render reports it, its geometry is dropped, the session goes on.
+// through its C frames: the render reports it, its geometry is dropped, the session goes on;
+// in this process and in a sandbox worker (whose message names the scene file's line).
 TEST(CommandLine, AGeometryShaderOutOfMemoryIsRefusedAndReported) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "AddressSanitizer does not throw std::bad_alloc";
@@ -212,14 +213,17 @@ TEST(CommandLine, AGeometryShaderOutOfMemoryIsRefusedAndReported) {
                                             "instgroup \"root\" \"c_i\" \"g\" end instgroup\n"
                                             "render \"root\" \"c_i\" \"o\"\n",
                                             image);
-  LimitedRun r = runUnderMemoryLimit(scene, "-v 5 -sandbox off -L " SANDRAY_TEST_SHADER_DIR);
-  ASSERT_TRUE(WIFEXITED(r.status)) << r.out;
-  EXPECT_EQ(WEXITSTATUS(r.status), 1) << r.out;
-  EXPECT_NE(r.out.find(scene + ":6:1: geometry shader: out of memory; what it made is dropped"), std::string::npos)
-      << r.out;
-  EXPECT_NE(r.out.find("t_geo_flood: refused after"), std::string::npos) << r.out;
-  EXPECT_EQ(r.out.find("a call after the refusal succeeded"), std::string::npos) << r.out;
-  EXPECT_EQ(access(image.c_str(), F_OK), 0) << r.out;
+  for (const char* sandbox : {"off", "all"}) {
+    std::remove(image.c_str());
+    LimitedRun r = runUnderMemoryLimit(scene, std::string("-v 5 -sandbox ") + sandbox + " -L " SANDRAY_TEST_SHADER_DIR);
+    ASSERT_TRUE(WIFEXITED(r.status)) << sandbox << r.out;
+    EXPECT_EQ(WEXITSTATUS(r.status), 1) << sandbox << r.out;
+    EXPECT_NE(r.out.find(scene + ":6:1: geometry shader: out of memory; what it made is dropped"), std::string::npos)
+        << sandbox << r.out;
+    EXPECT_NE(r.out.find("t_geo_flood: refused after"), std::string::npos) << sandbox << r.out;
+    EXPECT_EQ(r.out.find("a call after the refusal succeeded"), std::string::npos) << sandbox << r.out;
+    EXPECT_EQ(access(image.c_str(), F_OK), 0) << sandbox << r.out;
+  }
   std::system(("rm -rf " + dir).c_str());
 }
 
