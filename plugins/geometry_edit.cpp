@@ -404,9 +404,9 @@ bool GeometryEdit::addResult(miTag* result, db::Tag item) {
 }
 
 db::Tag GeometryEdit::finish(const std::string& groupName) {
-  if (building_ && !outOfMemory_) fail("the shader returned inside an unfinished element; it is dropped");
+  if (building_) fail("the shader returned inside an unfinished element; it is dropped");
   building_.reset();
-  if (outOfMemory_ || results_.empty()) return db::kNullTag;
+  if (results_.empty()) return db::kNullTag;
   mi::Element group;
   group.kind = mi::ElementKind::Instgroup;
   group.name = groupName;

@@ -47,6 +47,7 @@ std::string writeSceneSnapshot(const db::Database& db, const plugins::LibraryReg
   }
   db::Tag next = 1;
   auto fillGapsUpTo = [&](db::Tag tag) {
+    if (next < tag) markElement(SourceLocation{});  // the re-created deleted tags come from nowhere
     for (; next < tag; ++next) {
       const std::string gap = "__sandray_deleted_" + std::to_string(next);
       out += "options ";
@@ -57,7 +58,6 @@ std::string writeSceneSnapshot(const db::Database& db, const plugins::LibraryReg
     }
   };
   db.forEach([&](const db::StoredElement& stored) {
-    markElement(SourceLocation{});  // the re-created deleted tags come from nowhere
     fillGapsUpTo(stored.tag);
     markElement(stored.element.location);
     if (stored.element.kind == mi::ElementKind::Object && stored.element.geometry) {

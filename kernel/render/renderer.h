@@ -201,6 +201,7 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   enum class TextureFailure { Unreported, Reported };
   std::map<db::Tag, TextureFailure> textureFailed_;
   void reportTexturesFailedWithoutAReason();
+  void reportUnreadableTexture(const db::StoredElement& texture, const std::string& file, const std::string& why);
   // Image textures: their files resolved once per render (read-only while it runs), and the
   // version each had at the last render, to notice `touch` and incremental changes.
   struct TextureFile {

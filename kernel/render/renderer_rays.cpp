@@ -33,11 +33,14 @@ bool Renderer::culls(const SceneInstance& instance, const Vec3& normal, const Ve
 
 namespace {
 
-// Whether this thread's stack holds another level of the ray tree (see kRayTreeStackBytes).
+// Whether this thread's stack holds another level of the ray tree (see kRayTreeStackBytes);
+// a ray it does not hold is counted as cut.
 bool stackHoldsAnotherRay() {
   const char* here = stackPosition();
-  if (tSampleStack && here < tSampleStack && size_t(tSampleStack - here) > kRayTreeStackBytes) return false;
-  return stackBytesLeft() > kStackReserveBytes;
+  const bool tooDeep = tSampleStack && here < tSampleStack && size_t(tSampleStack - here) > kRayTreeStackBytes;
+  if (!tooDeep && stackBytesLeft() > kStackReserveBytes) return true;
+  ++tCounters.raysCut;
+  return false;
 }
 
 thread_local PerThreadVector<ShadingFootprint> tFootprints;  // written per shading point
@@ -320,10 +323,7 @@ bool Renderer::traceSecondary(void* resultOut, void* stateIn, int kind, const fl
   if (!continues && (!options_->trace || reflections > options_->reflection_depth ||
                      refractions > options_->refraction_depth || reflections + refractions > options_->trace_depth))
     return false;
-  if (!stackHoldsAnotherRay()) {
-    ++tCounters.raysCut;
-    return false;
-  }
+  if (!stackHoldsAnotherRay()) return false;
   ++tCounters.secondaryRays;
   Vec3 point{state->point.x, state->point.y, state->point.z};
   Vec3 dir = direction ? unit(Vec3{direction[0], direction[1], direction[2]}) : Vec3{state->dir.x, state->dir.y, state->dir.z};
@@ -344,11 +344,7 @@ bool Renderer::traceSecondary(void* resultOut, void* stateIn, int kind, const fl
 
 bool Renderer::traceEye(void* resultOut, void* stateIn, const float* origin, const float* direction) {
   auto* state = static_cast<miState*>(stateIn);
-  if (!scene_) return false;
-  if (!stackHoldsAnotherRay()) {
-    ++tCounters.raysCut;
-    return false;
-  }
+  if (!scene_ || !stackHoldsAnotherRay()) return false;
   Ray ray;
   ray.origin = Vec3{origin[0], origin[1], origin[2]};
   ray.direction = unit(Vec3{direction[0], direction[1], direction[2]});

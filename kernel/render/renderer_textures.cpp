@@ -81,11 +81,10 @@ bool Renderer::lookupTexture(unsigned tag, void* stateIn, const float* coord, in
   if (textures_.lookup(file, coord[0], coord[1], footprint, channels, out, error)) return true;
   {
     std::lock_guard<std::mutex> guard(textureLock_);
-    auto [failed, first] = textureFailed_.emplace(tag, TextureFailure::Unreported);
-    if (!error.empty() && failed->second == TextureFailure::Unreported && messages_) {
+    auto failed = textureFailed_.emplace(tag, TextureFailure::Unreported).first;
+    if (!error.empty() && failed->second == TextureFailure::Unreported) {
       failed->second = TextureFailure::Reported;
-      messages_->error(Module::Image, e->element.location,
-                       "texture \"" + e->element.name + "\": cannot read \"" + file + "\": " + error);
+      reportUnreadableTexture(*e, file, error);
     }
   }
   const float magenta[4] = {1, 0, 1, 1};  // visible, so that a missing texture is noticed
@@ -93,16 +92,20 @@ bool Renderer::lookupTexture(unsigned tag, void* stateIn, const float* coord, in
   return false;
 }
 
+void Renderer::reportUnreadableTexture(const db::StoredElement& texture, const std::string& file, const std::string& why) {
+  if (messages_)
+    messages_->error(Module::Image, texture.element.location,
+                     "texture \"" + texture.element.name + "\": cannot read \"" + file + "\": " + why);
+}
+
 void Renderer::reportTexturesFailedWithoutAReason() {
   std::lock_guard<std::mutex> guard(textureLock_);
   for (auto& [tag, failure] : textureFailed_) {
     const db::StoredElement* e = db_ ? db_->get(tag) : nullptr;
     auto file = textureFiles_.find(tag);
-    if (failure == TextureFailure::Reported || !e || file == textureFiles_.end() || !messages_) continue;
+    if (failure == TextureFailure::Reported || !e || file == textureFiles_.end()) continue;
     failure = TextureFailure::Reported;
-    messages_->error(Module::Image, e->element.location,
-                     "texture \"" + e->element.name + "\": cannot read \"" + file->second.path +
-                         "\": OpenImageIO gives no reason (a damaged or truncated file?)");
+    reportUnreadableTexture(*e, file->second.path, "OpenImageIO gives no reason (a damaged or truncated file?)");
   }
 }
 
