@@ -117,6 +117,44 @@ TEST(ImageWriter, ErrorsLeaveNoFile) {
   s.dataType = "rgbx";
   EXPECT_FALSE(writeImage(gradient(), s, error));
   EXPECT_EQ(error.rfind("unknown output data type \"rgbx\"", 0), 0u);
+  // mental ray's frame buffers that are not rendered yet say so.
+  s.path = temporaryPath("n.exr");
+  s.dataType = "n";
+  EXPECT_FALSE(writeImage(gradient(), s, error));
+  EXPECT_EQ(error.rfind("output data type \"n\" is not built yet (sandray writes rgb, ", 0), 0u) << error;
+  s.dataType = "z";  // a colour image is no depth buffer
+  EXPECT_FALSE(writeImage(gradient(), s, error));
+  EXPECT_EQ(error, "output data type z needs a depth buffer");
+  EXPECT_NE(access(s.path.c_str(), F_OK), 0);
+}
+
+// `a`, `a_16`, `a_h`, `a_fp`: the colour image's alpha alone, one channel named A.
+TEST(ImageWriter, AlphaTypesWriteTheAlphaChannelAlone) {
+  ImageBuffer b = gradient();
+  for (int y = 0; y < b.height; ++y)
+    for (int x = 0; x < b.width; ++x) b.pixels[(size_t(y) * b.width + x) * 4 + 3] = 0.25f * x + (y == 0 ? 0.5f : 0.0f);
+  for (const char* type : {"a", "a_16", "a_h", "a_fp"}) {
+    OutputSettings s;
+    s.dataType = type;
+    s.path = temporaryPath(std::string(type) + ".exr");
+    s.gamma = 2.2f;  // for colour only
+    std::string error;
+    ASSERT_TRUE(writeImage(b, s, error)) << type << ": " << error;
+    int w, h, c;
+    std::vector<float> px = readBack(s.path, w, h, c);
+    ASSERT_EQ(c, 1) << type;
+    auto in = OIIO::ImageInput::open(s.path);
+    ASSERT_TRUE(in);
+    EXPECT_EQ(in->spec().channelnames[0], "A") << type;
+    in->close();
+    const double step = std::string(type) == "a" ? 1.0 / 255 : std::string(type) == "a_16" ? 1.0 / 65535 : 1e-3;
+    // File row 2 is raster row 0 (alpha 0.5 more); the bottom-right pixel's 1.25 clips in integer types only.
+    EXPECT_NEAR(px[size_t(2) * 4 + 1], 0.75f, step) << type;
+    EXPECT_NEAR(px[size_t(2) * 4 + 3], std::string(type) == "a" || std::string(type) == "a_16" ? 1.0f : 1.25f, step)
+        << type;
+    EXPECT_NEAR(px[2], 0.5f, step) << type;
+    std::remove(s.path.c_str());
+  }
 }
 
 TEST(ImageWriter, FileTypesMapToFormats) {

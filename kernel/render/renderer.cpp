@@ -24,6 +24,7 @@
 #include "render/ray_math.h"
 #include "render/progress_bar.h"
 #include "render/sample_pattern.h"
+#include "render/unbuilt_features.h"
 #include "shader.h"
 
 namespace sandray::render {
@@ -374,6 +375,13 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
   stats_.meshesBuilt = scene_->meshesBuilt();
   stats_.triangles = scene_->triangles();
   prepareShading(db, cameraInstance, messages);
+  const db::StoredElement* cameraElement = db.find(cameraInstance.element.item);
+  RenderedScene rendered;
+  rendered.options = &options.element;
+  rendered.camera = cameraElement ? &cameraElement->element : nullptr;
+  rendered.scene = scene_.get();
+  for (const auto& [tag, material] : materials_) rendered.materials.push_back(tag);
+  reportUnbuiltFeatures(db, rendered, messages);
   // A scene that reaches code of a sandboxed library is shaded in sandbox workers, which
   // build their own BVHs; any other is shaded here, and no worker starts.
   const bool sandboxedRender = sandbox_ && reachesSandboxedShaders(db);
@@ -385,7 +393,6 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
   image_.width = cs.xResolution;
   image_.height = cs.yResolution;
   image_.channels = 4;
-  const db::StoredElement* cameraElement = db.find(cameraInstance.element.item);
   std::vector<Output> outputs = outputsOf(cameraElement ? cameraElement->element : cameraInstance.element, opt);
   if (!overrides_.outputPath.empty()) {
     Output o = outputs.empty() ? Output{} : outputs.front();

@@ -17,7 +17,7 @@ namespace {
 
 struct DataType {
   const char* name;
-  int channels;
+  int channels;  // 1: the alpha of a colour image, or a depth buffer's value
   OIIO::TypeDesc::BASETYPE type;
 };
 
@@ -26,8 +26,12 @@ const DataType kDataTypes[] = {
     {"rgb_16", 3, OIIO::TypeDesc::UINT16}, {"rgba_16", 4, OIIO::TypeDesc::UINT16},
     {"rgb_h", 3, OIIO::TypeDesc::HALF},   {"rgba_h", 4, OIIO::TypeDesc::HALF},
     {"rgb_fp", 3, OIIO::TypeDesc::FLOAT}, {"rgba_fp", 4, OIIO::TypeDesc::FLOAT},
+    {"a", 1, OIIO::TypeDesc::UINT8},      {"a_16", 1, OIIO::TypeDesc::UINT16},
+    {"a_h", 1, OIIO::TypeDesc::HALF},     {"a_fp", 1, OIIO::TypeDesc::FLOAT},
     {"z", 1, OIIO::TypeDesc::FLOAT},
 };
+// mental ray's frame buffers that sandray does not render yet.
+const char* const kUnbuiltDataTypes[] = {"rgbe", "s", "s_16", "s_fp", "n", "m", "tag", "bit", "coverage", "vta", "vts"};
 
 std::string extensionOf(const std::string& path) {
   size_t dot = path.rfind('.');
@@ -58,13 +62,17 @@ bool writeImageWithOiio(const ImageBuffer& image, const OutputSettings& settings
   const DataType* dt = nullptr;
   for (const DataType& d : kDataTypes)
     if (settings.dataType == d.name) dt = &d;
+  const std::string known = "rgb, rgba, rgb_16, rgba_16, rgb_h, rgba_h, rgb_fp, rgba_fp, a, a_16, a_h, a_fp, z";
   if (!dt) {
-    error = "unknown output data type \"" + settings.dataType + "\" (known: rgb, rgba, rgb_16, rgba_16, rgb_h, rgba_h, "
-            "rgb_fp, rgba_fp, z)";
+    const bool unbuilt = std::find(std::begin(kUnbuiltDataTypes), std::end(kUnbuiltDataTypes), settings.dataType) !=
+                         std::end(kUnbuiltDataTypes);
+    error = unbuilt ? "output data type \"" + settings.dataType + "\" is not built yet (sandray writes " + known + ")"
+                    : "unknown output data type \"" + settings.dataType + "\" (known: " + known + ")";
     return false;
   }
-  if (dt->channels == 1 && image.channels != 1) {
-    error = "output data type z needs a depth buffer";
+  const bool depth = settings.dataType == "z";
+  if (depth != (image.channels == 1)) {
+    error = depth ? "output data type z needs a depth buffer" : "output data type " + settings.dataType + " needs a colour image";
     return false;
   }
   std::string fileType = settings.fileType.empty() ? extensionOf(settings.path) : settings.fileType;
@@ -88,8 +96,12 @@ bool writeImageWithOiio(const ImageBuffer& image, const OutputSettings& settings
     for (int x = 0; x < w; ++x, src += image.channels, dst += outChannels) {
       float c[4] = {src[0], image.channels > 1 ? src[1] : src[0], image.channels > 2 ? src[2] : src[0],
                     image.channels > 3 ? src[3] : 1.0f};
-      if (outChannels == 1) {
+      if (depth) {
         dst[0] = src[0];
+        continue;
+      }
+      if (outChannels == 1) {  // alpha
+        dst[0] = integer ? std::min(1.0f, std::max(0.0f, c[3])) : c[3];
         continue;
       }
       if (!settings.premultiply && c[3] > 0)
@@ -124,7 +136,8 @@ bool writeImageWithOiio(const ImageBuffer& image, const OutputSettings& settings
   }
   OIIO::ImageSpec spec(w, h, outChannels, dt->type);
   if (outChannels == 1) {
-    spec.channelnames = {"Z"};
+    spec.channelnames = {depth ? "Z" : "A"};
+    if (!depth) spec.alpha_channel = 0;
   } else if (outChannels == 4) {
     spec.alpha_channel = 3;
   }

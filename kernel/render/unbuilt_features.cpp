@@ -1,0 +1,194 @@
+#include "render/unbuilt_features.h"
+
+#include <array>
+#include <set>
+#include <string>
+
+namespace sandray::render {
+namespace {
+
+enum class Feature {
+  FinalGather, GlobalIllumination, Caustics, MotionBlur, Displacement, Contours, LightMaps, ShadowMaps,
+  ObjectLights, FreeForm, Subdivision, Hair, ObjectFiles, OutputShaders, FrameBuffers, Passes, Fields, Count
+};
+
+struct FeatureText {
+  const char* what;
+  const char* instead;
+};
+constexpr std::array<FeatureText, size_t(Feature::Count)> kTexts = {{
+    {"final gathering", "the image has no indirect light from it"},
+    {"global illumination (photon maps)", "the image has no indirect light from photons"},
+    {"caustics", "the image has no caustic light"},
+    {"motion blur", "everything is rendered where its transform and vertices place it, unblurred"},
+    {"displacement", "displaced surfaces are rendered undisplaced"},
+    {"contour rendering", "no contours are drawn"},
+    {"light maps", "the light-map shaders do not run"},
+    {"shadow maps", "these lights cast ray-traced shadows instead"},
+    {"object and user area lights", "these lights shine from their origin, as point lights"},
+    {"free-form surfaces", "they are not rendered"},
+    {"subdivision surfaces", "they are not rendered"},
+    {"hair", "it is not rendered"},
+    {"objects read from files on demand", "they are not rendered"},
+    {"output shaders", "they do not run, and the images are written without them"},
+    {"user frame buffers", "they are neither rendered nor written"},
+    {"render passes", "the camera renders the scene once, without them"},
+    {"field rendering", "whole frames are rendered"},
+}};
+
+const mi::Statement* find(const mi::Element& e, const char* keyword) { return mi::lastStatement(e, keyword); }
+
+// A statement that switches something on: no argument, `on`, a mode other than `off`, or a
+// number other than 0.
+bool switchedOn(const mi::Statement* s) {
+  if (!s) return false;
+  if (s->args.empty()) return true;
+  const mi::Value& v = s->args[0];
+  switch (v.kind) {
+    case mi::Value::Kind::Boolean: return v.boolean;
+    case mi::Value::Kind::Integer: return v.integer != 0;
+    case mi::Value::Kind::Float: return v.number != 0;
+    case mi::Value::Kind::Symbol:
+    case mi::Value::Kind::String: return v.text != "off";
+    default: return true;
+  }
+}
+bool switchedOff(const mi::Statement* s) { return s && !switchedOn(s); }
+// The classic statement or the string option of the same name, whichever is last.
+const mi::Statement* option(const mi::Element& options, const std::string& name) {
+  const mi::Statement* found = nullptr;
+  for (const mi::Statement& s : options.statements)
+    if (s.keyword == name || s.keyword == "\"" + name + "\"") found = &s;
+  return found;
+}
+
+class Findings {
+ public:
+  void add(Feature f, const mi::Element& by, const SourceLocation& at) {
+    Seen& seen = seen_[size_t(f)];
+    if (seen.count++ == 0) {
+      seen.by = std::string(mi::elementKindName(by.kind)) + " \"" + by.name + "\"";
+      seen.at = at.known() ? at : by.location;
+    }
+  }
+  bool has(Feature f) const { return seen_[size_t(f)].count > 0; }
+  void drop(Feature f) { seen_[size_t(f)] = Seen{}; }
+
+  int report(Messages& messages) const {
+    int warnings = 0;
+    for (size_t f = 0; f < seen_.size(); ++f) {
+      const Seen& seen = seen_[f];
+      if (!seen.count) continue;
+      std::string text = std::string("render: ") + kTexts[f].what + ": not built yet, " + kTexts[f].instead + " (" + seen.by;
+      if (seen.count > 1) text += " and " + std::to_string(seen.count - 1) + " more";
+      messages.warning(Module::Render, seen.at, text + ")");
+      ++warnings;
+    }
+    return warnings;
+  }
+
+ private:
+  struct Seen {
+    std::string by;  // `kind "name"` of the first element that asks for the feature
+    SourceLocation at;
+    size_t count = 0;
+  };
+  std::array<Seen, size_t(Feature::Count)> seen_{};
+};
+
+void checkOptions(const mi::Element& options, Findings& found) {
+  const std::pair<const char*, Feature> switches[] = {
+      {"finalgather", Feature::FinalGather}, {"globillum", Feature::GlobalIllumination}, {"caustic", Feature::Caustics}};
+  for (const auto& [name, feature] : switches)
+    if (const mi::Statement* s = option(options, name); switchedOn(s)) found.add(feature, options, s->location);
+  for (const char* contour : {"contour store", "contour contrast"})
+    if (const mi::Statement* s = find(options, contour)) found.add(Feature::Contours, options, s->location);
+  if (const mi::Statement* field = find(options, "field"); switchedOn(field))
+    found.add(Feature::Fields, options, field->location);
+}
+
+void checkCamera(const mi::Element& camera, Findings& found) {
+  for (const mi::Statement& s : camera.statements) {
+    if (s.keyword == "output" && !s.shaders.empty()) found.add(Feature::OutputShaders, camera, s.location);
+    if (s.keyword == "framebuffer") found.add(Feature::FrameBuffers, camera, s.location);
+    if (s.keyword == "pass") found.add(Feature::Passes, camera, s.location);
+  }
+}
+
+// Motion data goes to `moving`: it asks for motion blur only when the shutter is open.
+void checkObject(const mi::Element& object, Findings& found, Findings& moving) {
+  if (const mi::Statement* file = find(object, "file")) found.add(Feature::ObjectFiles, object, file->location);
+  if (!object.geometry) return;
+  for (const mi::Statement& s : object.geometry->other) {
+    if (s.keyword == "hair") found.add(Feature::Hair, object, s.location);
+    if (s.keyword == "subdivision surface" || s.keyword == "ccmesh") found.add(Feature::Subdivision, object, s.location);
+  }
+  for (const mi::ObjectGroup& g : object.geometry->groups) {
+    for (const mi::Statement& s : g.other) {
+      if (s.keyword == "surface") found.add(Feature::FreeForm, object, s.location);
+      if (s.keyword == "subdivision surface") found.add(Feature::Subdivision, object, s.location);
+    }
+    for (const mi::VertexRun& run : g.vertexRuns)
+      if (run.layout.motion) {
+        moving.add(Feature::MotionBlur, object, object.location);
+        break;
+      }
+  }
+}
+
+void checkLight(const mi::Element& light, bool shadowMaps, Findings& found) {
+  if (const mi::Statement* map = find(light, "shadowmap"); shadowMaps && switchedOn(map))
+    found.add(Feature::ShadowMaps, light, map->location);
+  for (const char* shape : {"object", "user"})
+    if (const mi::Statement* s = find(light, shape)) found.add(Feature::ObjectLights, light, s->location);
+}
+
+void checkMaterial(const mi::Element& material, Findings& found) {
+  const std::pair<const char*, Feature> slots[] = {
+      {"displace", Feature::Displacement}, {"contour", Feature::Contours}, {"lightmap", Feature::LightMaps}};
+  for (const auto& [slot, feature] : slots)
+    if (const mi::Statement* s = find(material, slot); s && !s->shaders.empty()) found.add(feature, material, s->location);
+}
+
+bool shutterOpens(const mi::Element& options) {
+  const mi::Statement* shutter = find(options, "shutter");
+  if (!shutter || shutter->args.empty() || switchedOff(option(options, "motion"))) return false;
+  const double open = shutter->args.size() > 1 ? shutter->args[0].number : 0;
+  const double close = shutter->args.back().number;
+  return close > open;
+}
+
+}  // namespace
+
+int reportUnbuiltFeatures(const db::Database& db, const RenderedScene& rendered, Messages& messages) {
+  Findings found, moving;
+  const mi::Element* options = rendered.options;
+  if (options) checkOptions(*options, found);
+  if (rendered.camera) checkCamera(*rendered.camera, found);
+  if (rendered.scene) {
+    std::set<db::Tag> objects;
+    for (const SceneInstance& si : rendered.scene->instances()) {
+      if (const db::StoredElement* inst = db.get(si.instance)) {
+        const mi::Statement* motion = find(inst->element, "motion transform");
+        if (motion && !find(inst->element, "motion off")) moving.add(Feature::MotionBlur, inst->element, motion->location);
+      }
+      if (!objects.insert(si.object).second) continue;
+      if (const db::StoredElement* object = db.get(si.object)) checkObject(object->element, found, moving);
+    }
+    const bool shadowMaps = !options || !(switchedOff(find(*options, "shadowmap")) || switchedOff(find(*options, "shadow")));
+    std::set<db::Tag> lights;
+    for (const SceneLight& l : rendered.scene->lights())
+      if (const db::StoredElement* light = db.get(l.light); light && lights.insert(l.light).second)
+        checkLight(light->element, shadowMaps, found);
+  }
+  for (db::Tag tag : rendered.materials)
+    if (const db::StoredElement* material = db.get(tag)) checkMaterial(material->element, found);
+  // What the options switch off is not asked for, whatever the materials say.
+  if (options && switchedOff(find(*options, "displace"))) found.drop(Feature::Displacement);
+  if (options && switchedOff(find(*options, "lightmap"))) found.drop(Feature::LightMaps);
+  int warnings = found.report(messages);
+  if (options && shutterOpens(*options)) warnings += moving.report(messages);
+  return warnings;
+}
+
+}  // namespace sandray::render
