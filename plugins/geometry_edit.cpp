@@ -17,6 +17,14 @@ bool isIdentity(const miMatrix m) {
   return true;
 }
 
+// The flags a geometry shader set in an object or instance (visible, then the cast and
+// receive modes), as the statements that say so; the defaults (on, 3) need none.
+void appendVisibility(mi::Element& e, unsigned visible, const unsigned (&modes)[4], const SourceLocation& at) {
+  if (!visible) e.statements.push_back(mi::Statement{"visible", {mi::Value::makeBoolean(false)}, {}, at});
+  const char* const names[4] = {"shadow", "reflection", "refraction", "transparency"};
+  for (int k = 0; k < 4; ++k)
+    if ((modes[k] & 3) != 3) e.statements.push_back(mi::Statement{names[k], {mi::Value::makeInteger(modes[k] & 3)}, {}, at});
+}
 }  // namespace
 
 // The element under construction, with the structures handed out to the shader and the
@@ -314,6 +322,8 @@ db::Tag GeometryEdit::objectEnd() {
   std::unique_ptr<Building> b = std::move(building_);
   if (b->broken) return db::kNullTag;
   if (b->object.mtl_is_label) b->element.statements.push_back(mi::Statement{"tagged", {}, {}, at_});
+  const miObject& o = b->object;
+  appendVisibility(b->element, o.visible, {o.shadow, o.reflection, o.refraction, o.transparency}, at_);
   return define(std::move(b->element));
 }
 
@@ -358,6 +368,7 @@ db::Tag GeometryEdit::instanceEnd(const char* item, db::Tag itemTag) {
       fail("mi_api_instance_end: the instance's material (tag " + std::to_string(i.material) + ") is not a material");
   }
   if (i.off) e.statements.push_back(mi::Statement{"hide", {}, {}, at_});
+  appendVisibility(e, i.visible, {i.shadow, i.reflection, i.refraction, i.transparency}, at_);
   return define(std::move(e));
 }
 

@@ -78,7 +78,7 @@ endif()
 
 # Tests that need OpenImageIO (image output, the renderer) live in their own binary:
 # OpenImageIO costs 0.3 s to load, which every discovered test process would pay.
-add_executable(sandray_render_tests image_writer_test.cpp renderer_test.cpp unbuilt_features_test.cpp render_cases_test.cpp scene_arena_test.cpp
+add_executable(sandray_render_tests image_writer_test.cpp renderer_test.cpp unbuilt_features_test.cpp ray_visibility_test.cpp render_cases_test.cpp scene_arena_test.cpp
                base_shaders_test.cpp geometry_shaders_test.cpp)
 target_link_libraries(sandray_render_tests PRIVATE sandray::renderer sandray::sandbox sandray::image OpenImageIO::OpenImageIO
                       sandray::warnings GTest::gtest_main)

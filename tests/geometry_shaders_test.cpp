@@ -9,6 +9,7 @@
 #include <cmath>
 #include <functional>
 
+#include "render/ray_visibility.h"
 #include "render/renderer.h"
 #include "sandbox/worker_pool.h"
 #include "test_support.h"
@@ -252,6 +253,26 @@ TEST(GeometryShaders, MisusedApiIsReportedNotFatal) {
   bool refused = false;
   for (const std::string& w : v.run.warnings()) refused = refused || w.find("works only inside a geometry shader") != std::string::npos;
   EXPECT_TRUE(refused);
+}
+
+// The flags a shader sets in its miObject become the object's: invisible to eye rays, in a
+// worker as in-process; and its object says so to anyone who reads the scene.
+TEST(GeometryShaders, TheFlagsTheyGiveAnObjectAreRendered) {
+  for (Shading shading : {Shading::InProcess, Shading::Sandboxed}) {
+    TopView v("instance \"g\" geometry \"t_geo_invisible\" () material \"white\" end instance\n", "\"g\"", 3, shading);
+    ASSERT_TRUE(v.run.errors().empty()) << v.run.errors().front();
+    ASSERT_EQ(v.renderer.image().pixels.size(), size_t(kSize) * kSize * 4);
+    EXPECT_EQ(v.pixel(kSize / 2, kSize / 2 - 4)[3], 0.0f) << int(shading);  // the centroid: not seen
+    const db::StoredElement* object = nullptr;
+    v.run.db().forEach([&](const db::StoredElement& e) {
+      if (e.element.kind == mi::ElementKind::Object && e.element.name.find("invisible") != std::string::npos) object = &e;
+    });
+    ASSERT_NE(object, nullptr);
+    const render::RayVisibility flags = render::VisibilityFlags::of(object->element).resolve();
+    EXPECT_EQ(flags.seenBy & render::kEyeRays, 0u);
+    EXPECT_EQ(flags.seenBy & render::kShadowRays, render::kShadowRays);
+    EXPECT_EQ(flags.sees & render::kShadowRays, 0u);
+  }
 }
 
 TEST(GeometryShaders, SandboxedOnesRunInAWorkerAndGiveTheSameImage) {

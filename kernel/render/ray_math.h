@@ -39,8 +39,8 @@ inline float surfaceOffset(const Vec3& p, double incomingLength) {
   return scale * 64 * FLT_EPSILON;
 }
 
-// An Embree ray for `ray`, with no hit yet.
-inline RTCRayHit rayHitFor(const Ray& ray) {
+// An Embree ray for `ray`, with no hit yet, that sees the instances `mask` names (ray_visibility.h).
+inline RTCRayHit rayHitFor(const Ray& ray, uint32_t mask) {
   RTCRayHit rh;
   rh.ray.org_x = ray.origin.x;
   rh.ray.org_y = ray.origin.y;
@@ -51,7 +51,7 @@ inline RTCRayHit rayHitFor(const Ray& ray) {
   rh.ray.tnear = ray.tnear;
   rh.ray.tfar = ray.tfar;
   rh.ray.time = 0;
-  rh.ray.mask = 0xffffffffu;
+  rh.ray.mask = mask;
   rh.ray.id = 0;
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;

@@ -473,7 +473,7 @@ const std::vector<unsigned>* RenderScene::instanceLights(db::Tag instance) const
 }
 
 bool RenderScene::walk(const db::Database& db, const db::StoredElement& group, const Matrix4& worldToGroup,
-                       int lightList, db::Tag material, int depth) {
+                       int lightList, db::Tag material, const InheritedVisibility& visibility, int depth) {
   if (depth > 64) {
     messages_.error(Module::Render, group.element.location, "instance groups nested deeper than 64 levels");
     return false;
@@ -498,8 +498,12 @@ bool RenderScene::walk(const db::Database& db, const db::StoredElement& group, c
     if (const mi::Statement* m = find(inst->element, "material"))
       if (!m->args.empty() && m->args[0].kind == mi::Value::Kind::String)
         if (const db::StoredElement* mat = db.find(m->args[0].text)) instanceMaterial = mat->tag;
+    // The object's and instances' flags: the nearest instance's win, unless one above says `override`.
+    const VisibilityFlags own = VisibilityFlags::of(inst->element);
+    InheritedVisibility below{own.over(visibility.nearest), visibility.forced};
+    if (find(inst->element, "override")) below.forced = visibility.forced.over(own);
     if (item->element.kind == mi::ElementKind::Instgroup) {
-      if (!walk(db, *item, worldToLocal, list, instanceMaterial, depth + 1)) return false;
+      if (!walk(db, *item, worldToLocal, list, instanceMaterial, below, depth + 1)) return false;
       continue;
     }
     if (item->element.kind == mi::ElementKind::Light) {
@@ -512,6 +516,7 @@ bool RenderScene::walk(const db::Database& db, const db::StoredElement& group, c
     si.material = instanceMaterial;
     if (const mi::Statement* face = find(inst->element, "face"))
       if (!face->args.empty()) si.face = face->args[0].text == "both" ? 'a' : face->args[0].text[0];
+    si.visibility = below.forced.over(below.nearest.over(VisibilityFlags::of(item->element))).resolve();
     si.worldToLocal = worldToLocal;
     if (!invert(worldToLocal, si.localToWorld)) {
       messages_.error(Module::Render, inst->element.location, "instance \"" + member + "\" has a singular transform");
@@ -536,7 +541,7 @@ bool RenderScene::compile(const db::Database& db, const db::StoredElement& root)
   instanceLightLists_.clear();
   if (top_) rtcReleaseScene(top_);
   top_ = nullptr;
-  if (!walk(db, root, kIdentity, -1, db::kNullTag, 0)) return false;
+  if (!walk(db, root, kIdentity, -1, db::kNullTag, InheritedVisibility{}, 0)) return false;
   for (const SceneLight& l : lights_)
     if (std::find(lightInstances_.begin(), lightInstances_.end(), l.instance) == lightInstances_.end())
       lightInstances_.push_back(l.instance);
@@ -585,6 +590,7 @@ void RenderScene::attachInstances() {
     rtcSetGeometryInstancedScene(g, bvh->second);
     // Our row-vector matrix, read column-major, is Embree's column-vector local-to-world.
     rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, si.localToWorld.data());
+    rtcSetGeometryMask(g, si.visibility.seenBy);
     rtcCommitGeometry(g);
     rtcAttachGeometryByID(top_, g, id);
     rtcReleaseGeometry(g);

@@ -19,6 +19,7 @@
 #include "db/database.h"
 #include "plugins/element_views.h"
 #include "render/camera_model.h"
+#include "render/ray_visibility.h"
 #include "render/scene_arena.h"
 
 namespace sandray::render {
@@ -66,6 +67,7 @@ struct SceneInstance {
   db::Tag instance = db::kNullTag;
   db::Tag material = db::kNullTag;  // the instance's material (inherited by geometry without one)
   char face = 0;                     // the instance's `face`: 'f', 'b', 'a'; 0 follows the options
+  RayVisibility visibility;          // its flags over its object's (ray_visibility.h)
   int lightList = -1;                // its `light` list (or an enclosing group instance's), or -1
   Matrix4 worldToLocal{}, localToWorld{};
   db::Tag object = db::kNullTag;
@@ -125,8 +127,13 @@ class RenderScene {
   };
   // `material`: the nearest instance material above (materials are inherited down the
   // hierarchy; an instance's own replaces it for what is below).
+  // `visibility`: the nearest flags above; `forced`: those of the outermost instance above
+  // with `override`, which win over everything below.
+  struct InheritedVisibility {
+    VisibilityFlags nearest, forced;
+  };
   bool walk(const db::Database& db, const db::StoredElement& group, const Matrix4& worldToGroup, int lightList,
-            db::Tag material, int depth);
+            db::Tag material, const InheritedVisibility& visibility, int depth);
   int lightListOf(const db::Database& db, const mi::Element& instance, int inherited);
   // Makes sure the arena holds what the meshes to build need, moving to a larger one (and
   // so rebuilding every mesh) when it does not, or when `grow` says so. False after reporting.

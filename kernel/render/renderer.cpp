@@ -101,7 +101,7 @@ bool Renderer::sample(float x, float y, float values[]) {
   if (lens_.empty()) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRayHit rh = rayHitFor(ray);
+    RTCRayHit rh = rayHitFor(ray, kEyeRays);
     rtcIntersect1(scene_->top(), &context, &rh);
     return eyeSample(ray, rh, x, y, values);
   }
@@ -167,7 +167,7 @@ void Renderer::sampleMany(int count, const float* xy, float* values, uint8_t* an
   if (hits.size() < size_t(count)) hits.resize(size_t(count)), rays.resize(size_t(count));
   for (int k = 0; k < count; ++k) {
     rays[k] = eyeCamera_->primaryRay(xy[2 * k], xy[2 * k + 1]);
-    hits[k] = rayHitFor(rays[k]);
+    hits[k] = rayHitFor(rays[k], kEyeRays);
   }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);

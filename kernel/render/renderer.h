@@ -36,6 +36,8 @@ struct HitTriangle {
 struct ShadingFootprint {
   double pathLength = 0;
   TextureCache::Footprint texture;
+  RayVisibility visibility;  // the hit instance's: which rays from it see what
+  uint32_t rayMask = kEyeRays;  // of the ray that hit it (a continued ray keeps it)
 };
 
 struct ServicesRegistration;
@@ -115,8 +117,9 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
     float rasterX = 0, rasterY = 0;
     miTag volume = 0;
     int reflectionLevel = 0, refractionLevel = 0;
+    uint32_t mask = kEyeRays;  // the instances it sees (ray_visibility.h)
   };
-  RaySource eyeRay(float x, float y) const { return RaySource{nullptr, miRAY_EYE, x, y, cameraVolume_, 0, 0}; }
+  RaySource eyeRay(float x, float y) const { return RaySource{nullptr, miRAY_EYE, x, y, cameraVolume_, 0, 0, kEyeRays}; }
   bool trace(const Ray& ray, const RaySource& from, miColor* result);
   // Shades what `rh` (intersected along `ray`) hit, after face culling, or the environment;
   // then the volume the ray came through.

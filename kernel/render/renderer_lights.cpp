@@ -129,6 +129,10 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
   auto* ls = static_cast<miState*>(stateIn);
   const miState* surface = ls->parent;
   if (!surface || !scene_ || (options_ && options_->shadow == 0)) return true;  // `shadow off`
+  // A surface that does not receive shadows (its `shadow` mode) is lit as if nothing were in the way.
+  const ShadingFootprint* here = currentFootprint();
+  const uint32_t mask = here ? here->visibility.maskFor(kShadowRays) : kShadowRays;
+  if (!mask) return true;
   ++tCounters.shadowRays;
   Vec3 point{surface->point.x, surface->point.y, surface->point.z};
   Vec3 toLight{-ls->dir.x, -ls->dir.y, -ls->dir.z};
@@ -149,7 +153,7 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
   ray.tnear = 0;
   ray.tfar = ls->dist > 0 ? static_cast<float>(ls->dist) * (1 - 1e-5f) - eps : 1e30f;
   if (ray.tfar <= 0) return true;  // the light is closer than the offset: nothing fits between
-  ray.mask = 0xffffffffu;
+  ray.mask = mask;
   // `shadow segments`: the surface's volume filters each stretch of the shadow ray.
   const miTag segmentVolume = options_ && options_->shadow == 's' ? surface->volume : 0;
   auto throughVolume = [&](const Vec3& from, float length) {
@@ -181,7 +185,7 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
     std::memset(&rh, 0, sizeof rh);
     rh.ray.org_x = origin.x, rh.ray.org_y = origin.y, rh.ray.org_z = origin.z;
     rh.ray.dir_x = toLight.x, rh.ray.dir_y = toLight.y, rh.ray.dir_z = toLight.z;
-    rh.ray.tnear = 0, rh.ray.tfar = remaining, rh.ray.mask = 0xffffffffu;
+    rh.ray.tnear = 0, rh.ray.tfar = remaining, rh.ray.mask = mask;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene_->top(), &context, &rh);

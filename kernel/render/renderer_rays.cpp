@@ -76,7 +76,7 @@ const ShadingFootprint* Renderer::currentFootprint() {
 bool Renderer::trace(const Ray& ray, const RaySource& from, miColor* result) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh = rayHitFor(ray);
+  RTCRayHit rh = rayHitFor(ray, from.mask);
   rtcIntersect1(scene_->top(), &context, &rh);
   return shadeHit(ray, rh, from, result);
 }
@@ -191,6 +191,8 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
   // filtered texture averages over.
   ShadingFootprint footprint;
   footprint.pathLength = (parent && !tFootprints.empty() ? tFootprints.back().pathLength : 0) + state.dist;
+  footprint.visibility = si.visibility;
+  footprint.rayMask = rh.ray.mask;
   if (!mesh.uvs.empty()) {
     const float* p0 = &mesh.positions[size_t(i0) * 4];
     const float* p1 = &mesh.positions[size_t(i1) * 4];
@@ -339,6 +341,11 @@ bool Renderer::traceSecondary(void* resultOut, void* stateIn, int kind, const fl
   from.kind = continues ? state->type : kind;
   from.reflectionLevel = continues ? state->reflection_level : reflections;
   from.refractionLevel = continues ? state->refraction_level : refractions;
+  // What the ray sees: the casters of its kind, if the surface it leaves receives that kind.
+  const ShadingFootprint* here = currentFootprint();
+  const uint32_t rayKind = kind == miRAY_REFLECT ? kReflectionRays : kind == miRAY_REFRACT ? kRefractionRays
+                                                                                            : kTransparencyRays;
+  from.mask = continues ? (here ? here->rayMask : kEyeRays) : here ? here->visibility.maskFor(rayKind) : rayKind;
   return trace(ray, from, result);
 }
 
@@ -371,7 +378,7 @@ bool Renderer::traceProbe(void* stateIn, const float* direction, const float* or
   ray.tfar = 1e30f;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh = rayHitFor(ray);
+  RTCRayHit rh = rayHitFor(ray, kAllRays);
   rtcIntersect1(scene_->top(), &context, &rh);
   for (int culled = 0; rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && culled < 64; ++culled) {
     const SceneInstance& hit = scene_->instances()[rh.hit.instID[0]];

@@ -109,3 +109,25 @@ DLLEXPORT miBoolean t_deriv_u(miColor* result, miState* state, void* p) {
     result->a = 1;
     return miTRUE;
 }
+
+DLLEXPORT int t_geo_invisible_version(void) { return 1; }
+
+/* A triangle (-1,-1) (1,-1) (0,1) that eye rays do not see and that receives no shadows:
+ * the flags a geometry shader sets in its miObject reach the renderer. */
+DLLEXPORT miBoolean t_geo_invisible(miTag* result, miState* state, void* p) {
+    miVector corners[3] = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}};
+    int k;
+    miObject* object = mi_api_object_begin(mi_mem_strdup("invisible"));
+    (void)state;
+    (void)p;
+    object->visible = miFALSE;
+    object->shadow = 1;
+    mi_api_object_group_begin(0);
+    for (k = 0; k < 3; ++k) mi_api_vector_xyz_add(&corners[k]);
+    for (k = 0; k < 3; ++k) mi_api_vertex_add(k);
+    mi_api_poly_begin_tag(1, 0);
+    for (k = 0; k < 3; ++k) mi_api_poly_index_add(k);
+    mi_api_poly_end();
+    mi_api_object_group_end();
+    return mi_geoshader_add_result(result, mi_api_object_end());
+}
