@@ -88,6 +88,13 @@ void fillOptions(const mi::Element& e, db::Tag tag, miOptions& o) {
   const mi::Statement* clip = find(e, "colorclip");
   char c = letter(clip, 'r');
   o.colorclip = c == 'a' ? 1 : c == 'r' && clip && !clip->args.empty() && clip->args[0].text == "raw" ? 2 : 0;
+  // Feature switches: `lens off` and the like.
+  o.no_lens = letter(find(e, "lens"), 1) == 0 ? miTRUE : miFALSE;
+  o.no_volume = letter(find(e, "volume"), 1) == 0 ? miTRUE : miFALSE;
+  o.no_geometry = letter(find(e, "geometry"), 1) == 0 ? miTRUE : miFALSE;
+  o.no_displace = letter(find(e, "displace"), 1) == 0 ? miTRUE : miFALSE;
+  o.no_output = letter(find(e, "output"), 1) == 0 ? 1 : 0;
+  o.no_merge = letter(find(e, "merge"), 1) == 0 ? miTRUE : miFALSE;
   o.luminance_weight = miColor{0.299f, 0.587f, 0.114f, 0.0f};
   o.render_space = 'o';
   for (const char* s : {"camera space", "mixed space", "world space"})

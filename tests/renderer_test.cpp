@@ -823,6 +823,47 @@ TEST(Renderer, LensShadersTraceTheEyeRays) {
   }
 }
 
+// The options' feature switches: `lens off` renders as if the camera had no lens shader,
+// `volume off` as if it had no volume, `geometry off` runs no geometry shader.
+TEST(Renderer, FeatureSwitchesTurnShaderKindsOff) {
+  auto render = [](const std::string& options) {
+    RenderSession session;
+    session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                     "options \"opt\" samples 0 0 " + options + " end options\n"
+                     "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16\n"
+                     "  lens \"t_shift_lens\" (\"offset\" 1 0 0)\n"
+                     "  volume \"t_fog\" (\"fog\" 0 0 1, \"max\" 10)\nend camera\n"
+                     "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+                     "material \"m\" \"t_const\" (\"value\" 1 1 1 1) end material\n"
+                     "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                     "instance \"q\" \"quad\" material \"m\" end instance\n"
+                     "instance \"made\" geometry \"t_geo_invisible\" () end instance\n"
+                     "instgroup \"root\" \"cam_i\" \"q\" \"made\" end instgroup\n"
+                     "render \"root\" \"cam_i\" \"opt\"\n");
+    EXPECT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+    bool made = false;
+    session.run.db().forEach([&](const db::StoredElement& e) {
+      made = made || (e.element.kind == mi::ElementKind::Object && e.element.name.find("invisible") != std::string::npos);
+    });
+    return std::make_pair(session.renderer.image().pixels, made);
+  };
+  // Pixel 1's ray meets z = 0 at x = -3.25: outside the quad, inside it once the lens moves it by 1.
+  const auto [all, made] = render("");
+  const float* shifted = &all[(size_t(8) * 16 + 1) * 4];
+  EXPECT_FLOAT_EQ(shifted[3], 1.0f);
+  EXPECT_NEAR(shifted[0], 0.5f, 1e-5);  // white fogged half way to blue over the 5 units
+  EXPECT_TRUE(made);
+  const auto [noLens, made2] = render("lens off volume off");  // the fog makes misses opaque
+  EXPECT_FLOAT_EQ(noLens[(size_t(8) * 16 + 1) * 4 + 3], 0.0f);
+  EXPECT_FLOAT_EQ(noLens[(size_t(8) * 16 + 4) * 4 + 3], 1.0f);
+  const auto [noVolume, made3] = render("volume off");
+  EXPECT_FLOAT_EQ(noVolume[(size_t(8) * 16 + 1) * 4 + 0], 1.0f);  // unfogged white
+  const auto [noGeometry, madeNone] = render("geometry off");
+  EXPECT_FALSE(madeNone);
+  (void)made2;
+  (void)made3;
+}
+
 // Lambert's formula for the irradiance at (px, py, 0) (normal +z) from a polygon of
 // radiance 1: E = 1/2 |sum_i angle(r_i, r_i+1) n.(r_i x r_i+1) / |r_i x r_i+1||.
 double polygonIrradiance(const std::vector<std::array<double, 3>>& corners, double px, double py) {

@@ -237,8 +237,10 @@ void SceneBuilder::render(const std::string& root, const std::string& cameraInst
     // What geometry shaders make is defined here, outside the renderer's own out-of-memory
     // handling: running out while defining it fails this render, not the session.
     try {
-      if (!runGeometryShaders(db_, shaders_, *r, static_cast<miCamera*>(shaders_.views().camera(c->tag)),
-                              static_cast<miOptions*>(shaders_.views().options(o->tag)), sandboxedCalls_, messages_))
+      auto* opt = static_cast<miOptions*>(shaders_.views().options(o->tag));
+      if (!(opt && opt->no_geometry) &&
+          !runGeometryShaders(db_, shaders_, *r, static_cast<miCamera*>(shaders_.views().camera(c->tag)), opt,
+                              sandboxedCalls_, messages_))
         return;
     } catch (const std::bad_alloc&) {
       messages_.error(Module::Render, at, "render: out of memory running the geometry shaders; nothing is rendered");

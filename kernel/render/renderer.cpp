@@ -228,7 +228,7 @@ void Renderer::bindShaders(const db::Database& db) {
 
 miTag Renderer::bindVolume(const mi::ShaderList& shaders) {
   plugins::BoundList bound;
-  if (shaders.empty() || !shaders_.bind(shaders, bound)) return 0;
+  if (shaders.empty() || (options_ && options_->no_volume) || !shaders_.bind(shaders, bound)) return 0;
   volumes_.push_back(std::move(bound));
   return kVolumeTagBase + static_cast<miTag>(volumes_.size() - 1);
 }
@@ -318,7 +318,7 @@ void Renderer::prepareShading(const db::Database& db, const db::StoredElement& c
   if (const db::StoredElement* cameraElement = db.find(cameraInstance.element.item)) {
     if (const mi::Statement* env = find(cameraElement->element, "environment"))
       if (!shaders_.bind(env->shaders, environment_)) environment_.clear();
-    if (const mi::Statement* lens = find(cameraElement->element, "lens"))
+    if (const mi::Statement* lens = find(cameraElement->element, "lens"); lens && !options_->no_lens)
       if (!shaders_.bind(lens->shaders, lens_)) lens_.clear();
     if (const mi::Statement* volume = find(cameraElement->element, "volume")) cameraVolume_ = bindVolume(volume->shaders);
   }
