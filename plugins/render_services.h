@@ -5,6 +5,8 @@
 
 #include <vector>
 
+struct miImg_image;
+
 namespace sandray::plugins {
 
 constexpr int kContinueRay = -1;  // a traceSecondary kind: mi_trace_continue
@@ -47,6 +49,9 @@ class RenderServices {
   // The parameters of the first shader of a light (element or instance), for
   // mi_light_info; null when it has none.
   virtual void* lightParameters(unsigned lightOrInstance) = 0;
+  // mi_output_image_open, from an output shader: the frame buffer `index` (miRC_IMAGE_*),
+  // or null when the render has none of that kind.
+  virtual miImg_image* outputImage(unsigned index) = 0;
 };
 
 }  // namespace sandray::plugins

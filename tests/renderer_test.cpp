@@ -11,6 +11,7 @@
 
 #include "render/image_writer.h"
 #include "render/renderer.h"
+#include "sandbox/worker_pool.h"
 #include "test_support.h"
 #include "texture_file.h"
 
@@ -862,6 +863,81 @@ TEST(Renderer, FeatureSwitchesTurnShaderKindsOff) {
   EXPECT_FALSE(madeNone);
   (void)made2;
   (void)made3;
+}
+
+// Outputs run in order: a file written before an output shader has the image as rendered,
+// one written after has what the shader made of it (t_output_invert: 1 - r, g, b, depth x 3).
+TEST(Renderer, OutputShadersRunInOrderOnTheFrameBuffers) {
+  const std::string before = "/tmp/sandray_output_" + std::to_string(getpid()) + "_before.exr";
+  const std::string after = "/tmp/sandray_output_" + std::to_string(getpid()) + "_after.exr";
+  const std::string depth = "/tmp/sandray_output_" + std::to_string(getpid()) + "_z.exr";
+  RenderSession session;
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" samples 0 0 end options\n"
+                   "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16\n"
+                   "  output \"rgba_fp\" \"exr\" \"" + before + "\"\n"
+                   "  output \"+rgba,+z\" \"t_output_invert\" (\"gain\" 3)\n"
+                   "  output \"rgba_fp\" \"exr\" \"" + after + "\"\n"
+                   "  output \"z\" \"exr\" \"" + depth + "\"\nend camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+                   "material \"m\" \"t_const\" (\"value\" 1 0.5 0.25 1) end material\n"
+                   "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "instance \"q\" \"quad\" material \"m\" end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  auto read = [](const std::string& path, int channels) {
+    std::vector<float> px(size_t(16) * 16 * channels);
+    auto in = OIIO::ImageInput::open(path);
+    EXPECT_TRUE(in) << path;
+    if (in) in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, px.data());
+    std::remove(path.c_str());
+    return px;
+  };
+  const std::vector<float> b = read(before, 4), a = read(after, 4), z = read(depth, 1);
+  // The file's row 8 from the top; pixel 8 is on the quad, pixel 0 off it.
+  const size_t on = (size_t(8) * 16 + 8), off = size_t(8) * 16;
+  EXPECT_FLOAT_EQ(b[on * 4 + 1], 0.5f);
+  EXPECT_FLOAT_EQ(a[on * 4 + 0], 0.0f);
+  EXPECT_FLOAT_EQ(a[on * 4 + 1], 0.5f);
+  EXPECT_FLOAT_EQ(a[on * 4 + 2], 0.75f);
+  EXPECT_FLOAT_EQ(a[on * 4 + 3], 1.0f);
+  EXPECT_FLOAT_EQ(a[off * 4 + 0], 1.0f);  // black background, inverted
+  EXPECT_FLOAT_EQ(a[off * 4 + 3], 0.0f);
+  EXPECT_FLOAT_EQ(z[on], 15.0f);  // 5 units away, times 3
+  EXPECT_FLOAT_EQ(session.renderer.image().pixels[on * 4 + 0], 0.0f);  // the buffer itself changed
+}
+
+// An output shader from a sandboxed library does not run in the renderer's process: the
+// render says so and writes its image as rendered.
+TEST(Renderer, SandboxedOutputShadersAreSkippedWithAWarning) {
+  SessionOptions o = RenderSession::withTestShaders();
+  o.trust.mode = plugins::SandboxMode::All;
+  SceneRun run(o);
+  render::Renderer renderer(run.session->shaders());
+  sandbox::WorkerPool workers(run.session->shaders(), run.session->libraries(), sandbox::SandboxSettings{});
+  renderer.setSandbox(&workers);
+  run.session->builder().setRenderHandler(&renderer);
+  run.session->builder().setSandboxedCallHandler(&workers);
+  run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+           "options \"opt\" samples 0 0 end options\n"
+           "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16\n"
+           "  output \"+rgba\" \"t_output_invert\" ()\nend camera\n"
+           "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+           "material \"m\" \"t_const\" (\"value\" 1 0.5 0.25 1) end material\n"
+           "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+           "instance \"q\" \"quad\" material \"m\" end instance\n"
+           "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
+           "render \"root\" \"cam_i\" \"opt\"\n", "sandboxed.mi");
+  ASSERT_TRUE(run.errors().empty()) << run.errors().front();
+  EXPECT_TRUE(renderer.statistics().sandboxed);
+  bool said = false;
+  for (const std::string& w : run.warnings())
+    said = said || w.rfind("sandboxed.mi:5:3: output shaders of sandboxed libraries do not run yet", 0) == 0;
+  std::string all;
+  for (const std::string& w : run.warnings()) all += w + "\n";
+  EXPECT_TRUE(said) << all;
+  EXPECT_FLOAT_EQ(renderer.image().pixels[(size_t(8) * 16 + 8) * 4 + 0], 1.0f);  // not inverted
 }
 
 // Lambert's formula for the irradiance at (px, py, 0) (normal +z) from a polygon of

@@ -164,14 +164,14 @@ TEST(UnbuiltFeatures, GeometryThatIsNotRenderedIsCountedOncePerObject) {
   EXPECT_TRUE(render("", surfaces).unbuilt.empty()) << all(render("", surfaces));
 }
 
-TEST(UnbuiltFeatures, CameraOutputShadersFrameBuffersAndFields) {
+TEST(UnbuiltFeatures, CameraFrameBuffersPassesAndFields) {
   Rendered r = render("field even", "", "", "", "",
-                      "output \"+rgb\" \"t_const\" ()\nframebuffer \"fb\" datatype \"rgba\" filename \"fb.exr\"");
+                      "framebuffer \"fb\" datatype \"rgba\" filename \"fb.exr\"\npass \"p\"");
   ASSERT_EQ(r.unbuilt.size(), 3u) << all(r);
-  EXPECT_TRUE(says(r, "render: output shaders: not built yet, they do not run, and the images are written without "
-                      "them (camera \"cam\")"))
+  EXPECT_TRUE(says(r, "render: user frame buffers: not built yet, they are neither rendered nor written (camera "
+                      "\"cam\")"))
       << all(r);
-  EXPECT_TRUE(says(r, "user frame buffers")) << all(r);
+  EXPECT_TRUE(says(r, "render passes")) << all(r);
   EXPECT_TRUE(says(r, "render: field rendering: not built yet, whole frames are rendered (options \"opt\")")) << all(r);
   EXPECT_TRUE(render("field off").unbuilt.empty());
 }

@@ -32,39 +32,6 @@ namespace {
 
 const mi::Statement* find(const mi::Element& e, const char* keyword) { return mi::lastStatement(e, keyword); }
 
-// The camera's `output` statements: [data type] [file type] file name.
-struct Output {
-  OutputSettings settings;
-};
-
-std::vector<Output> outputsOf(const mi::Element& camera, const miOptions* options) {
-  std::vector<Output> out;
-  for (const mi::Statement& s : camera.statements) {
-    if (s.keyword != "output" || !s.shaders.empty()) continue;
-    std::vector<std::string> strings;
-    for (const mi::Value& v : s.args)
-      if (v.kind == mi::Value::Kind::String) strings.push_back(v.text);
-    if (strings.size() < 2) continue;
-    Output o;
-    std::string type = strings[0];
-    if (!type.empty() && (type[0] == '+' || type[0] == '-')) type.erase(0, 1);  // interpolation prefixes
-    o.settings.dataType = type;
-    o.settings.path = strings.back();
-    if (strings.size() >= 3) o.settings.fileType = strings[1];
-    if (options) {
-      o.settings.premultiply = !options->nopremult;
-      o.settings.gamma = options->gamma > 0 ? options->gamma : 1;
-      o.settings.dither = options->dither != 0;
-      o.settings.desaturate = options->desaturate != 0;
-      o.settings.colorClip = options->colorclip == 1 ? OutputSettings::ColorClip::Alpha
-                             : options->colorclip == 2 ? OutputSettings::ColorClip::Raw
-                                                       : OutputSettings::ColorClip::Rgb;
-    }
-    out.push_back(o);
-  }
-  return out;
-}
-
 }  // namespace
 
 thread_local RayCounters tCounters;
@@ -393,16 +360,9 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
   image_.width = cs.xResolution;
   image_.height = cs.yResolution;
   image_.channels = 4;
-  std::vector<Output> outputs = outputsOf(cameraElement ? cameraElement->element : cameraInstance.element, opt);
-  if (!overrides_.outputPath.empty()) {
-    Output o = outputs.empty() ? Output{} : outputs.front();
-    o.settings.path = overrides_.outputPath;
-    o.settings.fileType = overrides_.outputType;
-    if (outputs.empty()) o.settings.dataType = "rgba";
-    outputs = {o};
-  }
+  const std::vector<RenderOutput> outputs = outputsOf(cameraElement ? cameraElement->element : cameraInstance.element);
   // The depth buffer only when an output asks for it.
-  const bool wantDepth = std::any_of(outputs.begin(), outputs.end(), [](const Output& o) { return o.settings.dataType == "z"; });
+  const bool wantDepth = std::any_of(outputs.begin(), outputs.end(), [](const RenderOutput& o) { return o.wantsDepth(); });
   depth_.width = wantDepth ? image_.width : 0;
   depth_.height = wantDepth ? image_.height : 0;
   depth_.channels = 1;
@@ -526,19 +486,8 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
                     std::to_string(stats_.eyeRays) + " eye rays, " + std::to_string(stats_.hits) + " hits, " +
                     std::to_string(stats_.triangles) + " triangles (" + std::to_string(stats_.meshesBuilt) +
                     " meshes built)" + (stats_.sandboxed ? ", shaded in sandbox workers" : ""));
-  if (outputs.empty())
-    messages.warning(Module::Render, at, "the camera has no output statement: the image is not written");
-  bool ok = true;
   auto outputStart = std::chrono::steady_clock::now();
-  for (const Output& o : outputs) {
-    std::string error;
-    if (!writeImage(o.settings.dataType == "z" ? depth_ : image_, o.settings, error)) {
-      messages.error(Module::Image, at, error);
-      ok = false;
-    } else {
-      messages.info(Module::Image, at, "wrote " + o.settings.path);
-    }
-  }
+  const bool ok = writeOutputs(outputs, at, messages);
   lastRenderEnd_ = std::chrono::steady_clock::now();
   stats_.outputSeconds = std::chrono::duration<double>(lastRenderEnd_ - outputStart).count();
   reportStatistics(messages, at);

@@ -15,6 +15,7 @@
 
 #include "cmd/scene_builder.h"
 #include "shader.h"
+#include "plugins/output_image.h"
 #include "plugins/shader_host.h"
 #include "render/image_sampler.h"
 #include "render/image_writer.h"
@@ -41,6 +42,14 @@ struct ShadingFootprint {
 };
 
 struct ServicesRegistration;
+
+// One of the camera's `output` statements, in the order they run: a file to write, or an
+// output shader to run on the frame buffers (renderer_outputs.cpp).
+struct RenderOutput {
+  OutputSettings settings;                // a file's
+  const mi::Statement* shader = nullptr;  // an output shader's statement: its data types, its shader list
+  bool wantsDepth() const;
+};
 
 class Renderer final : public RenderHandler, private plugins::RenderServices, private SampleSource {
  public:
@@ -100,6 +109,12 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   const std::vector<unsigned>& globalLights() override;
   const std::vector<unsigned>* instanceLights(unsigned instance) override;
   void* lightParameters(unsigned lightOrInstance) override;
+  miImg_image* outputImage(unsigned index) override;
+  // The camera's outputs, files and output shaders (`-o` replaces the files by its one, written last).
+  std::vector<RenderOutput> outputsOf(const mi::Element& camera) const;
+  // Runs them in order on the rendered frame buffers; false after an error.
+  bool writeOutputs(const std::vector<RenderOutput>& outputs, const SourceLocation& at, Messages& messages);
+  bool runOutputShader(const mi::Statement& output, const SourceLocation& at, Messages& messages);
   // SampleSource: an eye ray through the lens shaders, for the image sampler.
   bool sample(float x, float y, float values[]) override;
   void sampleMany(int count, const float* xy, float* values, uint8_t* answered) override;
@@ -189,6 +204,7 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   std::unique_ptr<ServicesRegistration> workerServices_;  // inside a worker: for its lifetime
   ImageBuffer image_;
   ImageBuffer depth_;
+  miImg_image colorImage_, depthImage_;  // what output shaders see of image_ and depth_
   Vec3 viewAxis_;  // the camera's -Z in world space, during the pixel loop
   RenderStatistics stats_;
   std::chrono::steady_clock::time_point lastRenderEnd_ = std::chrono::steady_clock::now();

@@ -9,7 +9,7 @@ namespace {
 
 enum class Feature {
   FinalGather, GlobalIllumination, Caustics, MotionBlur, Displacement, Contours, LightMaps, ShadowMaps,
-  ObjectLights, FreeForm, Subdivision, Hair, ObjectFiles, OutputShaders, FrameBuffers, Passes, Fields, Count
+  ObjectLights, FreeForm, Subdivision, Hair, ObjectFiles, FrameBuffers, Passes, Fields, Count
 };
 
 struct FeatureText {
@@ -30,7 +30,6 @@ constexpr std::array<FeatureText, size_t(Feature::Count)> kTexts = {{
     {"subdivision surfaces", "they are not rendered"},
     {"hair", "it is not rendered"},
     {"objects read from files on demand", "they are not rendered"},
-    {"output shaders", "they do not run, and the images are written without them"},
     {"user frame buffers", "they are neither rendered nor written"},
     {"render passes", "the camera renders the scene once, without them"},
     {"field rendering", "whole frames are rendered"},
@@ -109,7 +108,6 @@ void checkOptions(const mi::Element& options, Findings& found) {
 
 void checkCamera(const mi::Element& camera, Findings& found) {
   for (const mi::Statement& s : camera.statements) {
-    if (s.keyword == "output" && !s.shaders.empty()) found.add(Feature::OutputShaders, camera, s.location);
     if (s.keyword == "framebuffer") found.add(Feature::FrameBuffers, camera, s.location);
     if (s.keyword == "pass") found.add(Feature::Passes, camera, s.location);
   }

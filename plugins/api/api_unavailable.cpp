@@ -274,55 +274,12 @@ miBoolean mi_fb_get(miState *state, int fb, void *data) {
   return miFALSE;
 }
 
-miImg_image * mi_output_image_open(miState *state, miUint idx) {
-  unavailable("mi_output_image_open", kRenderer);
-  return nullptr;
-}
-
-void mi_output_image_close(miState *state, miUint idx) {
-  unavailable("mi_output_image_close", kRenderer);
-}
-
-int mi_img_get_width(const miImg_image *img) {
-  unavailable("mi_img_get_width", kRenderer);
-  return 0;
-}
-
-int mi_img_get_height(const miImg_image *img) {
-  unavailable("mi_img_get_height", kRenderer);
-  return 0;
-}
-
-void mi_img_put_color(miImg_image *img, const miColor *c, int x, int y) {
-  unavailable("mi_img_put_color", kRenderer);
-}
-
-void mi_img_get_color(const miImg_image *img, miColor *c, int x, int y) {
-  unavailable("mi_img_get_color", kRenderer);
-}
-
-void mi_img_put_scalar(miImg_image *img, float s, int x, int y) {
-  unavailable("mi_img_put_scalar", kRenderer);
-}
-
-void mi_img_get_scalar(const miImg_image *img, float *s, int x, int y) {
-  unavailable("mi_img_get_scalar", kRenderer);
-}
-
 void mi_img_put_vector(miImg_image *img, const miVector *v, int x, int y) {
   unavailable("mi_img_put_vector", kRenderer);
 }
 
 void mi_img_get_vector(const miImg_image *img, miVector *v, int x, int y) {
   unavailable("mi_img_get_vector", kRenderer);
-}
-
-void mi_img_put_depth(miImg_image *img, float d, int x, int y) {
-  unavailable("mi_img_put_depth", kRenderer);
-}
-
-void mi_img_get_depth(const miImg_image *img, float *d, int x, int y) {
-  unavailable("mi_img_get_depth", kRenderer);
 }
 
 void mi_img_put_normal(miImg_image *img, const miVector *n, int x, int y) {

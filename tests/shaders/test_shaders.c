@@ -457,3 +457,33 @@ DLLEXPORT miBoolean t_once_light(miColor* result, miState* state, struct t_once_
   *result = *mi_eval_color(&p->color);
   return (miBoolean)2;
 }
+
+/* t_output_invert: an output shader that inverts the colour buffer's r g b and scales the
+   depth buffer, when there is one, by "gain" */
+struct t_output_invert_params { miScalar gain; };
+DLLEXPORT int t_output_invert_version(void) { return 1; }
+DLLEXPORT miBoolean t_output_invert(void* result, miState* state, struct t_output_invert_params* p) {
+  miImg_image* color = mi_output_image_open(state, miRC_IMAGE_RGBA);
+  miImg_image* depth = mi_output_image_open(state, miRC_IMAGE_Z);
+  miScalar gain = *mi_eval_scalar(&p->gain);
+  int x, y;
+  (void)result;
+  if (!color || state->type != miRAY_OUTPUT) return miFALSE;
+  for (y = 0; y < mi_img_get_height(color); ++y)
+    for (x = 0; x < mi_img_get_width(color); ++x) {
+      miColor c;
+      mi_img_get_color(color, &c, x, y);
+      c.r = 1 - c.r;
+      c.g = 1 - c.g;
+      c.b = 1 - c.b;
+      mi_img_put_color(color, &c, x, y);
+      if (depth) {
+        float d;
+        mi_img_get_depth(depth, &d, x, y);
+        mi_img_put_depth(depth, d * gain, x, y);
+      }
+    }
+  mi_output_image_close(state, miRC_IMAGE_RGBA);
+  if (depth) mi_output_image_close(state, miRC_IMAGE_Z);
+  return miTRUE;
+}

@@ -1,0 +1,139 @@
+// The camera's `output` statements after the render, in order, as mental ray runs them: a
+// file output writes the frame buffers as they are at that point, an output shader changes
+// them in place (mi_output_image_open, mi_img_*), so "file, shader, file" writes the image
+// before and after the shader.
+#include <algorithm>
+
+#include "render/renderer.h"
+
+namespace sandray::render {
+namespace {
+
+// The data types an output shader's statement names ("rgba", "+z", "-rgb,z" ...): each
+// comma-separated list split, without the interpolation prefixes.
+std::vector<std::string> dataTypes(const mi::Statement& s) {
+  std::vector<std::string> types;
+  for (const mi::Value& v : s.args) {
+    if (v.kind != mi::Value::Kind::String) continue;
+    for (size_t from = 0; from <= v.text.size();) {
+      size_t comma = v.text.find(',', from);
+      if (comma == std::string::npos) comma = v.text.size();
+      std::string type = v.text.substr(from, comma - from);
+      if (!type.empty() && (type[0] == '+' || type[0] == '-')) type.erase(0, 1);
+      if (!type.empty()) types.push_back(type);
+      from = comma + 1;
+    }
+  }
+  return types;
+}
+
+}  // namespace
+
+bool RenderOutput::wantsDepth() const {
+  if (!shader) return settings.dataType == "z";
+  const std::vector<std::string> types = dataTypes(*shader);
+  return std::find(types.begin(), types.end(), "z") != types.end();
+}
+
+std::vector<RenderOutput> Renderer::outputsOf(const mi::Element& camera) const {
+  std::vector<RenderOutput> out;
+  bool anyFile = false;
+  OutputSettings firstFile;
+  for (const mi::Statement& s : camera.statements) {
+    if (s.keyword != "output") continue;
+    RenderOutput o;
+    if (!s.shaders.empty()) {
+      o.shader = &s;
+      out.push_back(o);
+      continue;
+    }
+    // [data type] [file type] file name
+    std::vector<std::string> strings;
+    for (const mi::Value& v : s.args)
+      if (v.kind == mi::Value::Kind::String) strings.push_back(v.text);
+    if (strings.size() < 2) continue;
+    o.settings.dataType = strings[0];
+    if (!o.settings.dataType.empty() && (o.settings.dataType[0] == '+' || o.settings.dataType[0] == '-'))
+      o.settings.dataType.erase(0, 1);
+    o.settings.path = strings.back();
+    if (strings.size() >= 3) o.settings.fileType = strings[1];
+    if (options_) {
+      o.settings.premultiply = !options_->nopremult;
+      o.settings.gamma = options_->gamma > 0 ? options_->gamma : 1;
+      o.settings.dither = options_->dither != 0;
+      o.settings.desaturate = options_->desaturate != 0;
+      o.settings.colorClip = options_->colorclip == 1   ? OutputSettings::ColorClip::Alpha
+                             : options_->colorclip == 2 ? OutputSettings::ColorClip::Raw
+                                                        : OutputSettings::ColorClip::Rgb;
+    }
+    if (!anyFile) firstFile = o.settings;
+    anyFile = true;
+    out.push_back(o);
+  }
+  if (!overrides_.outputPath.empty()) {
+    // The command line's file instead of the scene's, after the output shaders.
+    out.erase(std::remove_if(out.begin(), out.end(), [](const RenderOutput& o) { return !o.shader; }), out.end());
+    RenderOutput o;
+    o.settings = firstFile;
+    if (!anyFile) o.settings.dataType = "rgba";
+    o.settings.path = overrides_.outputPath;
+    o.settings.fileType = overrides_.outputType;
+    out.push_back(o);
+  }
+  return out;
+}
+
+bool Renderer::writeOutputs(const std::vector<RenderOutput>& outputs, const SourceLocation& at, Messages& messages) {
+  if (std::none_of(outputs.begin(), outputs.end(), [](const RenderOutput& o) { return !o.shader; }))
+    messages.warning(Module::Render, at, "the camera has no output statement: the image is not written");
+  colorImage_ = miImg_image{image_.pixels.data(), image_.width, image_.height, 4};
+  depthImage_ = miImg_image{depth_.pixels.data(), depth_.width, depth_.height, 1};
+  bool ok = true;
+  for (const RenderOutput& o : outputs) {
+    if (o.shader) {
+      ok = runOutputShader(*o.shader, at, messages) && ok;
+      continue;
+    }
+    std::string error;
+    if (!writeImage(o.settings.dataType == "z" ? depth_ : image_, o.settings, error)) {
+      messages.error(Module::Image, at, error);
+      ok = false;
+    } else {
+      messages.info(Module::Image, at, "wrote " + o.settings.path);
+    }
+  }
+  colorImage_ = depthImage_ = miImg_image{};
+  return ok;
+}
+
+bool Renderer::runOutputShader(const mi::Statement& output, const SourceLocation& at, Messages& messages) {
+  plugins::BoundList list;
+  if (!shaders_.bind(output.shaders, list)) return false;  // the binding said why
+  if (shaders_.reachesSandboxed(list)) {
+    // Output shaders get the frame buffers in place: a worker would need them in shared memory.
+    messages.warning(Module::Render, output.location,
+                     "output shaders of sandboxed libraries do not run yet: the images are written without this one "
+                     "(trust its library with -trust to run it)");
+    return true;
+  }
+  miState state{};
+  state.type = miRAY_OUTPUT;
+  state.options = const_cast<miOptions*>(options_);
+  state.camera = const_cast<miCamera*>(camera_);
+  state.camera_inst = cameraInstance_;
+  state.thread = 0;
+  miColor unused{0, 0, 0, 0};
+  ++stats_.shaderCalls;
+  // What an output shader returns says only whether it worked; mental ray goes on either way.
+  if (!shaders_.run(list, &unused, &state))
+    messages.warning(Module::Render, output.location.known() ? output.location : at, "an output shader returned failure");
+  return true;
+}
+
+miImg_image* Renderer::outputImage(unsigned index) {
+  if (index == miRC_IMAGE_RGBA && colorImage_.pixels) return &colorImage_;
+  if (index == miRC_IMAGE_Z && depthImage_.pixels) return &depthImage_;
+  return nullptr;
+}
+
+}  // namespace sandray::render
