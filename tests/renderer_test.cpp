@@ -824,6 +824,31 @@ TEST(Renderer, LensShadersTraceTheEyeRays) {
   }
 }
 
+// A lens shader's sample has the depth of its first mi_trace_eye ray's hit, along the view
+// axis from where the sample's eye ray began: the quad 5 units in front of the camera.
+TEST(Renderer, LensShaderSamplesHaveTheirEyeRaysDepth) {
+  RenderSession session;
+  const std::string z = "/tmp/sandray_lens_depth_" + std::to_string(getpid()) + ".exr";
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" samples 0 0 end options\n"
+                   "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16 output \"z\" \"exr\" \"" + z +
+                   "\"\n  lens \"t_shift_lens\" (\"offset\" 1 0 0)\nend camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+                   "material \"m\" \"t_const\" (\"value\" 1 1 1 1) end material\n"
+                   "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "instance \"q\" \"quad\" material \"m\" end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  std::remove(z.c_str());
+  const render::ImageBuffer& depth = session.renderer.depth();
+  ASSERT_EQ(depth.pixels.size(), size_t(16) * 16);
+  for (int x = 0; x < 16; ++x) {
+    float wx = (x + 0.5f - 8) * 0.5f + 1;
+    EXPECT_NEAR(depth.pixels[size_t(8) * 16 + x], wx >= -3 && wx <= 3 ? 5.0f : 0.0f, 1e-4) << x;
+  }
+}
+
 // The options' feature switches: `lens off` renders as if the camera had no lens shader,
 // `volume off` as if it had no volume, `geometry off` runs no geometry shader.
 TEST(Renderer, FeatureSwitchesTurnShaderKindsOff) {

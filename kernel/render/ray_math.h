@@ -70,6 +70,8 @@ extern thread_local RayCounters tCounters;
 
 // Where the render thread's stack stood when its current eye sample began (null outside one).
 extern thread_local const char* tSampleStack;
+// Where a lens shader's sample keeps its depth until its first mi_trace_eye hit sets it; null otherwise.
+extern thread_local float* tLensSampleDepth;
 // A ray tree that has used this much stack since its eye sample is cut: the rays it would
 // trace next are not traced, as past the trace depths. About 900 levels of the base
 // shaders' reflections (2.3 KB a level); the same on every thread, so images do not depend

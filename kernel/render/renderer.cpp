@@ -36,6 +36,7 @@ const mi::Statement* find(const mi::Element& e, const char* keyword) { return mi
 
 thread_local RayCounters tCounters;
 thread_local const char* tSampleStack = nullptr;
+thread_local float* tLensSampleDepth = nullptr;
 
 namespace {
 thread_local int tThreadIndex = -1;
@@ -72,14 +73,17 @@ bool Renderer::sample(float x, float y, float values[]) {
     rtcIntersect1(scene_->top(), &context, &rh);
     return eyeSample(ray, rh, x, y, values);
   }
-  // Lens shaders see the eye ray and trace what they choose with mi_trace_eye; such samples
-  // have no depth.
+  // Lens shaders see the eye ray and trace what they choose with mi_trace_eye; the sample's
+  // depth is that of the first such ray's hit.
   miState ls;
   startState(ls, miRAY_EYE, ray);
   ls.raster_x = x;
   ls.raster_y = y;
   ls.volume = cameraVolume_;
-  return shaders_.run(lens_, &color, &ls) && finiteSample(color, values);  // nothing: black, alpha 0
+  tLensSampleDepth = &values[4];
+  const bool answered = shaders_.run(lens_, &color, &ls) && finiteSample(color, values);  // nothing: black, alpha 0
+  tLensSampleDepth = nullptr;
+  return answered;
 }
 
 bool Renderer::eyeSample(const Ray& ray, RTCRayHit& rh, float x, float y, float values[]) {

@@ -364,7 +364,21 @@ bool Renderer::traceEye(void* resultOut, void* stateIn, const float* origin, con
   from.volume = cameraVolume_;
   from.reflectionLevel = state->reflection_level;
   from.refractionLevel = state->refraction_level;
-  return trace(ray, from, static_cast<miColor*>(resultOut));
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh = rayHitFor(ray, from.mask);
+  rtcIntersect1(scene_->top(), &context, &rh);
+  // The first eye ray of a lens shader's sample gives the sample its depth: along the view
+  // axis from where the sample's own eye ray began.
+  if (tLensSampleDepth) {
+    if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+      const Vec3 hit{ray.origin.x + ray.direction.x * rh.ray.tfar, ray.origin.y + ray.direction.y * rh.ray.tfar,
+                     ray.origin.z + ray.direction.z * rh.ray.tfar};
+      *tLensSampleDepth = dot(Vec3{hit.x - state->org.x, hit.y - state->org.y, hit.z - state->org.z}, viewAxis_);
+    }
+    tLensSampleDepth = nullptr;
+  }
+  return shadeHit(ray, rh, from, static_cast<miColor*>(resultOut));
 }
 
 bool Renderer::traceProbe(void* stateIn, const float* direction, const float* origin) {
