@@ -54,6 +54,10 @@ struct WorkerChannel {
   uint32_t callOnly;  // 1: no render scene; the snapshot ends in a `call` statement, run while it is read
   uint32_t geometryOnly;  // 1 (with callOnly): run the geometry shader of `geometryInstance`, write what it made
   char geometryInstance[512];
+  uint32_t outputOnly;  // 1 (with callOnly): run output statement `outputIndex` of the camera of `cameraInstance`
+  int32_t outputIndex;  // on the image in the result area: r g b a of each pixel, then (outputDepth) its depth
+  int32_t outputWidth, outputHeight;
+  uint32_t outputDepth;
   uint32_t loadImageModule;  // 1: the scene has image textures: load the OpenImageIO module before lockdown
   char arenaName[128];
   uint64_t arenaRoot;

@@ -24,6 +24,8 @@
 #include "cmd/session.h"
 #include "mi/echo_writer.h"
 #include "plugins/crash_breadcrumb.h"
+#include "plugins/output_image.h"
+#include "plugins/render_services.h"
 #include "render/oiio_module.h"
 #include "render/renderer.h"
 #include "sandbox/futex_word.h"
@@ -150,6 +152,75 @@ bool runGeometryShaderOf(const std::string& instance, Session& session, std::str
   sandray::mi::MiFormatter out(made);
   for (const std::string& name : result.names)
     if (const db::StoredElement* e = session.database().find(name)) out.element(e->element, false);
+  return true;
+}
+
+// The render services of an output shader's worker: the image in the result area, nothing
+// to trace (the scene is not mapped).
+class OutputImageServices final : public plugins::RenderServices {
+ public:
+  OutputImageServices(miImg_image color, miImg_image depth) : color_(color), depth_(depth) {}
+  bool sampleLight(void*, void*, float*, void*, unsigned, int*) override { return false; }
+  bool traceShadow(void*, void*) override { return true; }
+  bool traceSecondary(void*, void*, int, const float*) override { return false; }
+  bool traceProbe(void*, const float*, const float*) override { return false; }
+  bool traceEye(void*, void*, const float*, const float*) override { return false; }
+  bool lookupTexture(unsigned, void*, const float*, int, float*) override { return false; }
+  bool triangleVectors(const void*, int, int, const float*[3]) override { return false; }
+  bool textureSpaces(const void*, int*, int*) override { return false; }
+  const std::vector<unsigned>& globalLights() override { return none_; }
+  const std::vector<unsigned>* instanceLights(unsigned) override { return nullptr; }
+  void* lightParameters(unsigned) override { return nullptr; }
+  miImg_image* outputImage(unsigned index) override {
+    if (index == miRC_IMAGE_RGBA) return &color_;
+    return index == miRC_IMAGE_Z && depth_.pixels ? &depth_ : nullptr;
+  }
+
+ private:
+  miImg_image color_, depth_;
+  std::vector<unsigned> none_;
+};
+
+// Runs output statement `outputIndex` of the camera of `cameraInstance` on the image the host
+// left in the result area, as Renderer::runOutputShader does in-process.
+bool runOutputShaderOf(WorkerChannel& channel, char* area, size_t capacity, Session& session, std::string& problem) {
+  const int width = channel.outputWidth, height = channel.outputHeight;
+  const size_t pixels = size_t(std::max(0, width)) * size_t(std::max(0, height));
+  if (width <= 0 || height <= 0 || (4 + (channel.outputDepth ? 1 : 0)) * pixels * sizeof(float) > capacity) {
+    problem = "the output image does not fit the result area";
+    return false;
+  }
+  const db::StoredElement* instance = session.database().find(text(channel.cameraInstance, sizeof channel.cameraInstance));
+  const db::StoredElement* camera = instance ? session.database().find(instance->element.item) : nullptr;
+  const db::StoredElement* options = session.database().find(text(channel.options, sizeof channel.options));
+  const sandray::mi::Statement* output = nullptr;
+  int index = 0;
+  for (size_t k = 0; camera && k < camera->element.statements.size(); ++k) {
+    const sandray::mi::Statement& s = camera->element.statements[k];
+    if (s.keyword == "output" && index++ == channel.outputIndex) output = &s;
+  }
+  if (!output || output->shaders.empty() || !options) {
+    problem = "the scene snapshot has no such output shader";
+    return false;
+  }
+  plugins::BoundList list;
+  if (!session.shaders().bind(output->shaders, list)) {
+    problem = "the output shader cannot be bound";
+    return false;
+  }
+  auto* pixelsAt = reinterpret_cast<float*>(area);
+  OutputImageServices services(miImg_image{pixelsAt, width, height, 4},
+                               channel.outputDepth ? miImg_image{pixelsAt + 4 * pixels, width, height, 1} : miImg_image{});
+  session.shaders().setRenderServices(&services);
+  miState state{};
+  state.type = miRAY_OUTPUT;
+  state.options = static_cast<miOptions*>(session.shaders().views().options(options->tag));
+  state.camera = static_cast<miCamera*>(session.shaders().views().camera(instance->tag));
+  state.camera_inst = instance->tag;
+  miColor unused{0, 0, 0, 0};
+  if (!session.shaders().run(list, &unused, &state))
+    session.messages().warning(Module::Sandbox, output->location, "an output shader returned failure");
+  session.shaders().setRenderServices(nullptr);
   return true;
 }
 
@@ -312,6 +383,12 @@ int main(int argc, char** argv) {
                                       " bytes of .mi) does not fit the result area");
     std::memcpy(static_cast<char*>(block) + channel.resultOffset, made.data(), made.size());
     channel.resultSize.store(made.size(), std::memory_order_release);
+  }
+  if (callOnly && channel.outputOnly) {
+    if (!inBlock(channel.resultOffset, channel.resultCapacity) ||
+        !runOutputShaderOf(channel, static_cast<char*>(block) + channel.resultOffset, channel.resultCapacity, session,
+                           problem))
+      return setupFailed(channel, problem);
   }
   if (callOnly) {
     channel.state.store(uint32_t(WorkerState::Ready), std::memory_order_release);

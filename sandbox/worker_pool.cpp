@@ -14,6 +14,7 @@
 #include "base/files.h"
 #include "plugins/light_profile.h"
 #include "render/oiio_module.h"
+#include "sandbox/band_values.h"
 #include "sandbox/scene_snapshot.h"
 #include "sandbox/worker_process.h"
 
@@ -316,6 +317,42 @@ bool WorkerPool::runGeometry(const db::Database& db, const std::string& instance
                  "instance \"" + instance + "\": its geometry shader failed in the sandbox worker: " + failure.describe());
   recordFailure(failure);
   return false;
+}
+
+bool WorkerPool::runOutputShader(const db::Database& db, const std::string& cameraInstance, const std::string& options,
+                                 int output, render::ImageBuffer& image, render::ImageBuffer* depth,
+                                 const SourceLocation& at, Messages& messages) {
+  const size_t pixels = size_t(image.width) * size_t(image.height);
+  if (image.channels != 4 || image.pixels.size() != 4 * pixels || (depth && depth->pixels.size() != pixels)) return false;
+  WorkerLaunch launch = oneOffLaunch(db, messages.level());
+  launch.cameraInstance = cameraInstance;
+  launch.options = options;
+  launch.outputIndex = output;
+  launch.outputWidth = image.width;
+  launch.outputHeight = image.height;
+  launch.outputDepth = depth != nullptr;
+  // The image as the worker sees it: r g b a of every pixel, then the depths.
+  std::vector<float> seed(image.pixels);
+  if (depth) seed.insert(seed.end(), depth->pixels.begin(), depth->pixels.end());
+  launch.resultSeed = seed.data();
+  launch.resultCapacity = seed.size() * sizeof(float);
+  WorkerProcess worker;
+  WorkerFailure failure;
+  if (!worker.start(launch, messages, failure)) {
+    messages.error(Module::Sandbox, at, "output shader: the sandbox worker failed: " + failure.describe() +
+                                            "; the images are written without this shader");
+    recordFailure(failure);
+    return false;
+  }
+  // The worker is still alive (until stop) and may write on: take a copy first, then check it.
+  std::memcpy(seed.data(), worker.resultArea(), seed.size() * sizeof(float));
+  worker.stop(messages);
+  const uint64_t replaced = copyCheckedBand(seed.data(), image.width, image.height, image.pixels.data(),
+                                            depth ? depth->pixels.data() : nullptr, size_t(image.width));
+  if (replaced)
+    messages.warning(Module::Sandbox, at,
+                     std::to_string(replaced) + " values the output shader left were not finite and were replaced");
+  return true;
 }
 
 bool WorkerPool::recordFailure(const WorkerFailure& failure) {

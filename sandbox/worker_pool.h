@@ -41,6 +41,11 @@ class WorkerPool final : public render::SandboxEngine, public SandboxedCallHandl
   bool runGeometry(const db::Database& db, const std::string& instance, const SourceLocation& at, Messages& messages,
                    std::string& elements) override;
   static constexpr size_t kGeometryResultBytes = size_t(256) << 20;
+  // An output shader of a sandboxed library: one worker reads the scene, gets the image in its
+  // block, runs the shader on it; the host takes back every value checked.
+  bool runOutputShader(const db::Database& db, const std::string& cameraInstance, const std::string& options,
+                       int output, render::ImageBuffer& image, render::ImageBuffer* depth, const SourceLocation& at,
+                       Messages& messages) override;
 
   // Every failure of the session so far, in order.
   std::vector<WorkerFailure> failures() const;

@@ -126,6 +126,11 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   c.callOnly = launch.callOnly ? 1 : 0;
   c.geometryOnly = launch.callOnly && !launch.geometryInstance.empty() ? 1 : 0;
   copyText(c.geometryInstance, launch.geometryInstance, sizeof c.geometryInstance);
+  c.outputOnly = launch.callOnly && launch.outputIndex >= 0 ? 1 : 0;
+  c.outputIndex = launch.outputIndex;
+  c.outputWidth = launch.outputWidth;
+  c.outputHeight = launch.outputHeight;
+  c.outputDepth = launch.outputDepth ? 1 : 0;
   c.loadImageModule = launch.loadImageModule ? 1 : 0;
   copyText(c.arenaName, launch.arenaName, sizeof c.arenaName);
   c.arenaRoot = launch.arenaRoot;
@@ -145,6 +150,7 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   std::memcpy(bytes + c.readableOffset, launch.readableFolders.data(), launch.readableFolders.size());
   c.resultOffset = resultOffset_ = c.readableOffset + launch.readableFolders.size();
   c.resultCapacity = resultCapacity_ = launch.resultCapacity;
+  if (launch.resultSeed) std::memcpy(bytes + resultOffset_, launch.resultSeed, resultCapacity_);
   c.quarantineCount = uint32_t(std::min<size_t>(launch.quarantined.size(), kMaxQuarantined));
   for (uint32_t i = 0; i < c.quarantineCount; ++i) copyText(c.quarantined[i], launch.quarantined[i], sizeof c.quarantined[i]);
   c.violation.store(-1);
@@ -321,6 +327,10 @@ bool WorkerProcess::result(std::string& text) const {
   if (size > resultCapacity_) return false;
   text.assign(static_cast<const char*>(block_) + resultOffset_, size);
   return true;
+}
+
+const char* WorkerProcess::resultArea() const {
+  return channel_ ? static_cast<const char*>(block_) + resultOffset_ : nullptr;
 }
 
 int WorkerProcess::failedSlot() const {

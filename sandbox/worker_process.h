@@ -41,6 +41,10 @@ struct WorkerLaunch {
   bool callOnly = false;  // a worker for one `call` statement (at the end of the snapshot)
   std::string geometryInstance;  // with callOnly: run this instance's geometry shader instead
   size_t resultCapacity = 0;     // bytes it may write of what that shader made
+  int outputIndex = -1;          // with callOnly: run this output statement's shader on the image below
+  int outputWidth = 0, outputHeight = 0;
+  bool outputDepth = false;
+  const float* resultSeed = nullptr;  // what the result area holds when the worker starts (resultCapacity bytes)
   bool loadImageModule = false;  // the scene has image textures
 };
 
@@ -81,6 +85,8 @@ class WorkerProcess {
   // What a geometry worker wrote into its result area (.mi text, unchecked); false when the
   // size it claims does not fit the area.
   bool result(std::string& text) const;
+  // The result area as the worker left it (resultCapacity bytes, unchecked).
+  const char* resultArea() const;
   bool dead() const { return dead_.load(std::memory_order_acquire); }
 
  private:

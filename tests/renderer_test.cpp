@@ -933,9 +933,42 @@ TEST(Renderer, OutputShadersRunInOrderOnTheFrameBuffers) {
   EXPECT_FLOAT_EQ(session.renderer.image().pixels[on * 4 + 0], 0.0f);  // the buffer itself changed
 }
 
-// An output shader from a sandboxed library does not run in the renderer's process: the
-// render says so and writes its image as rendered.
-TEST(Renderer, SandboxedOutputShadersAreSkippedWithAWarning) {
+// An output shader from a sandboxed library runs in a worker of its own on a copy of the
+// frame buffers, which the host takes back checked: the same image as in-process.
+TEST(Renderer, SandboxedOutputShadersRunInAWorkerOfTheirOwn) {
+  SessionOptions o = RenderSession::withTestShaders();
+  o.trust.mode = plugins::SandboxMode::All;
+  SceneRun run(o);
+  render::Renderer renderer(run.session->shaders());
+  sandbox::WorkerPool workers(run.session->shaders(), run.session->libraries(), sandbox::SandboxSettings{});
+  renderer.setSandbox(&workers);
+  run.session->builder().setRenderHandler(&renderer);
+  run.session->builder().setSandboxedCallHandler(&workers);
+  const std::string z = "/tmp/sandray_sandboxed_output_" + std::to_string(getpid()) + ".exr";
+  run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+           "options \"opt\" samples 0 0 end options\n"
+           "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16\n"
+           "  output \"+rgba,+z\" \"t_output_invert\" (\"gain\" 3)\n  output \"z\" \"exr\" \"" + z + "\"\nend camera\n"
+           "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+           "material \"m\" \"t_const\" (\"value\" 1 0.5 0.25 1) end material\n"
+           "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+           "instance \"q\" \"quad\" material \"m\" end instance\n"
+           "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
+           "render \"root\" \"cam_i\" \"opt\"\n", "sandboxed.mi");
+  std::remove(z.c_str());
+  ASSERT_TRUE(run.errors().empty()) << run.errors().front();
+  EXPECT_TRUE(renderer.statistics().sandboxed);
+  const size_t on = size_t(8) * 16 + 8, off = size_t(8) * 16;
+  EXPECT_FLOAT_EQ(renderer.image().pixels[on * 4 + 0], 0.0f);
+  EXPECT_FLOAT_EQ(renderer.image().pixels[on * 4 + 2], 0.75f);
+  EXPECT_FLOAT_EQ(renderer.image().pixels[off * 4 + 0], 1.0f);
+  EXPECT_FLOAT_EQ(renderer.depth().pixels[on], 15.0f);
+  EXPECT_TRUE(workers.failures().empty());
+}
+
+// A sandboxed output shader that crashes costs its worker, not the render: the failure is
+// reported with the shader's name and the image is written as rendered.
+TEST(Renderer, ASandboxedOutputShaderThatCrashesLeavesTheImageAsRendered) {
   SessionOptions o = RenderSession::withTestShaders();
   o.trust.mode = plugins::SandboxMode::All;
   SceneRun run(o);
@@ -947,22 +980,20 @@ TEST(Renderer, SandboxedOutputShadersAreSkippedWithAWarning) {
   run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
            "options \"opt\" samples 0 0 end options\n"
            "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16\n"
-           "  output \"+rgba\" \"t_output_invert\" ()\nend camera\n"
+           "  output \"+rgba\" \"t_output_crash\" ()\nend camera\n"
            "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
            "material \"m\" \"t_const\" (\"value\" 1 0.5 0.25 1) end material\n"
            "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
            "instance \"q\" \"quad\" material \"m\" end instance\n"
            "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
-           "render \"root\" \"cam_i\" \"opt\"\n", "sandboxed.mi");
-  ASSERT_TRUE(run.errors().empty()) << run.errors().front();
-  EXPECT_TRUE(renderer.statistics().sandboxed);
-  bool said = false;
-  for (const std::string& w : run.warnings())
-    said = said || w.rfind("sandboxed.mi:5:3: output shaders of sandboxed libraries do not run yet", 0) == 0;
-  std::string all;
-  for (const std::string& w : run.warnings()) all += w + "\n";
-  EXPECT_TRUE(said) << all;
-  EXPECT_FLOAT_EQ(renderer.image().pixels[(size_t(8) * 16 + 8) * 4 + 0], 1.0f);  // not inverted
+           "render \"root\" \"cam_i\" \"opt\"\n", "crash.mi");
+  ASSERT_EQ(run.errors().size(), 1u);
+  EXPECT_NE(run.errors()[0].find("crash.mi:5:3: output shader: the sandbox worker failed"), std::string::npos)
+      << run.errors()[0];
+  EXPECT_NE(run.errors()[0].find("t_output_crash"), std::string::npos) << run.errors()[0];
+  EXPECT_FLOAT_EQ(renderer.image().pixels[(size_t(8) * 16 + 8) * 4 + 0], 1.0f);  // as rendered
+  ASSERT_EQ(workers.failures().size(), 1u);
+  EXPECT_EQ(workers.failures()[0].outcome, sandbox::Outcome::Signaled);
 }
 
 // Lambert's formula for the irradiance at (px, py, 0) (normal +z) from a polygon of

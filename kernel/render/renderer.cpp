@@ -491,7 +491,7 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
                     std::to_string(stats_.triangles) + " triangles (" + std::to_string(stats_.meshesBuilt) +
                     " meshes built)" + (stats_.sandboxed ? ", shaded in sandbox workers" : ""));
   auto outputStart = std::chrono::steady_clock::now();
-  const bool ok = writeOutputs(outputs, at, messages);
+  const bool ok = writeOutputs(outputs, cameraInstance, options, at, messages);
   lastRenderEnd_ = std::chrono::steady_clock::now();
   stats_.outputSeconds = std::chrono::duration<double>(lastRenderEnd_ - outputStart).count();
   reportStatistics(messages, at);

@@ -48,6 +48,7 @@ struct ServicesRegistration;
 struct RenderOutput {
   OutputSettings settings;                // a file's
   const mi::Statement* shader = nullptr;  // an output shader's statement: its data types, its shader list
+  int index = 0;                          // its place among the camera's `output` statements
   bool wantsDepth() const;
 };
 
@@ -113,8 +114,10 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   // The camera's outputs, files and output shaders (`-o` replaces the files by its one, written last).
   std::vector<RenderOutput> outputsOf(const mi::Element& camera) const;
   // Runs them in order on the rendered frame buffers; false after an error.
-  bool writeOutputs(const std::vector<RenderOutput>& outputs, const SourceLocation& at, Messages& messages);
-  bool runOutputShader(const mi::Statement& output, const SourceLocation& at, Messages& messages);
+  bool writeOutputs(const std::vector<RenderOutput>& outputs, const db::StoredElement& cameraInstance,
+                    const db::StoredElement& options, const SourceLocation& at, Messages& messages);
+  bool runOutputShader(const RenderOutput& output, const db::StoredElement& cameraInstance,
+                       const db::StoredElement& options, const SourceLocation& at, Messages& messages);
   // SampleSource: an eye ray through the lens shaders, for the image sampler.
   bool sample(float x, float y, float values[]) override;
   void sampleMany(int count, const float* xy, float* values, uint8_t* answered) override;

@@ -39,9 +39,11 @@ std::vector<RenderOutput> Renderer::outputsOf(const mi::Element& camera) const {
   std::vector<RenderOutput> out;
   bool anyFile = false;
   OutputSettings firstFile;
+  int index = 0;
   for (const mi::Statement& s : camera.statements) {
     if (s.keyword != "output") continue;
     RenderOutput o;
+    o.index = index++;
     if (!s.shaders.empty()) {
       o.shader = &s;
       out.push_back(o);
@@ -83,7 +85,8 @@ std::vector<RenderOutput> Renderer::outputsOf(const mi::Element& camera) const {
   return out;
 }
 
-bool Renderer::writeOutputs(const std::vector<RenderOutput>& outputs, const SourceLocation& at, Messages& messages) {
+bool Renderer::writeOutputs(const std::vector<RenderOutput>& outputs, const db::StoredElement& cameraInstance,
+                            const db::StoredElement& options, const SourceLocation& at, Messages& messages) {
   if (std::none_of(outputs.begin(), outputs.end(), [](const RenderOutput& o) { return !o.shader; }))
     messages.warning(Module::Render, at, "the camera has no output statement: the image is not written");
   colorImage_ = miImg_image{image_.pixels.data(), image_.width, image_.height, 4};
@@ -91,7 +94,7 @@ bool Renderer::writeOutputs(const std::vector<RenderOutput>& outputs, const Sour
   bool ok = true;
   for (const RenderOutput& o : outputs) {
     if (o.shader) {
-      ok = runOutputShader(*o.shader, at, messages) && ok;
+      ok = runOutputShader(o, cameraInstance, options, at, messages) && ok;
       continue;
     }
     std::string error;
@@ -106,14 +109,20 @@ bool Renderer::writeOutputs(const std::vector<RenderOutput>& outputs, const Sour
   return ok;
 }
 
-bool Renderer::runOutputShader(const mi::Statement& output, const SourceLocation& at, Messages& messages) {
+bool Renderer::runOutputShader(const RenderOutput& o, const db::StoredElement& cameraInstance,
+                               const db::StoredElement& options, const SourceLocation& at, Messages& messages) {
+  const mi::Statement& output = *o.shader;
   plugins::BoundList list;
   if (!shaders_.bind(output.shaders, list)) return false;  // the binding said why
   if (shaders_.reachesSandboxed(list)) {
-    // Output shaders get the frame buffers in place: a worker would need them in shared memory.
-    messages.warning(Module::Render, output.location,
-                     "output shaders of sandboxed libraries do not run yet: the images are written without this one "
-                     "(trust its library with -trust to run it)");
+    // A worker of its own runs it on a copy of the frame buffers; a failure leaves them as they were.
+    if (sandbox_)
+      sandbox_->runOutputShader(*db_, cameraInstance.element.name, options.element.name, o.index, image_,
+                                depth_.pixels.empty() ? nullptr : &depth_, output.location, messages);
+    else
+      messages.warning(Module::Render, output.location,
+                       "an output shader of a sandboxed library cannot run without the sandbox: the images are "
+                       "written without it");
     return true;
   }
   miState state{};

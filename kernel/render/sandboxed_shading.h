@@ -12,6 +12,7 @@
 #include "base/messages.h"
 #include "db/database.h"
 #include "render/image_sampler.h"
+#include "render/image_writer.h"
 #include "render/render_settings.h"
 #include "render/scene_arena.h"
 
@@ -55,6 +56,14 @@ class SandboxEngine {
   virtual ~SandboxEngine() = default;
   // Starts shading one render; null after reporting when no worker could be started.
   virtual std::unique_ptr<SandboxedShading> begin(const SandboxedFrame& frame, Messages& messages) = 0;
+  // Runs the output shader of output statement number `output` (counting every `output`
+  // statement) of the camera that `cameraInstance` instances, in a worker of its own, on
+  // `image` and, when not null, `depth`, which change in place (every value it leaves is
+  // checked: a pixel that is not finite becomes 0). False after reporting when it failed:
+  // the buffers are then as they were.
+  virtual bool runOutputShader(const db::Database& db, const std::string& cameraInstance, const std::string& options,
+                               int output, ImageBuffer& image, ImageBuffer* depth, const SourceLocation& at,
+                               Messages& messages) = 0;
 };
 
 }  // namespace sandray::render

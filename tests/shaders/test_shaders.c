@@ -487,3 +487,18 @@ DLLEXPORT miBoolean t_output_invert(void* result, miState* state, struct t_outpu
   if (depth) mi_output_image_close(state, miRC_IMAGE_Z);
   return miTRUE;
 }
+
+/* t_output_crash: an output shader that scribbles over the colour buffer, then dereferences
+   a null pointer (run it sandboxed only) */
+DLLEXPORT int t_output_crash_version(void) { return 1; }
+DLLEXPORT miBoolean t_output_crash(void* result, miState* state, void* p) {
+  miImg_image* color = mi_output_image_open(state, miRC_IMAGE_RGBA);
+  miColor nan = {0, 0, 0, 0};
+  volatile int* nowhere = NULL;
+  (void)result;
+  (void)p;
+  nan.r = nan.r / nan.r;
+  if (color) mi_img_put_color(color, &nan, 8, 8);
+  *nowhere = 1;
+  return miTRUE;
+}
