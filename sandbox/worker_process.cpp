@@ -24,6 +24,7 @@ namespace {
 constexpr size_t kMaxMessageLines = 1000;  // per incarnation: a worker cannot flood the log
 constexpr size_t kMaxLineBytes = 2000;
 constexpr int kHostSpins = 200;
+constexpr size_t kResultAlignment = 64;
 std::atomic<uint64_t> gBlocks{0};
 
 std::string signalName(int sig) {
@@ -96,7 +97,8 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   shadingThreads_ = std::clamp<uint32_t>(launch.shadingThreads, 1, slots_);
   sequence_.assign(slots_, 0);
   const size_t header = channelBytes(slots_, 0);
-  blockSize_ = channelBytes(slots_, launch.snapshot.size() + launch.readableFolders.size() + launch.resultCapacity);
+  blockSize_ = channelBytes(slots_, launch.snapshot.size() + launch.readableFolders.size() + kResultAlignment +
+                                        launch.resultCapacity);
   int fd = shm_open(blockName_.c_str(), O_CREAT | O_EXCL | O_RDWR | O_CLOEXEC, 0600);
   if (fd < 0 || ftruncate(fd, off_t(blockSize_)) != 0) {
     failure.detail = std::string("cannot create its channel in /dev/shm: ") + std::strerror(errno);
@@ -148,7 +150,9 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   c.readableOffset = header + launch.snapshot.size();
   c.readableSize = launch.readableFolders.size();
   std::memcpy(bytes + c.readableOffset, launch.readableFolders.data(), launch.readableFolders.size());
-  c.resultOffset = resultOffset_ = c.readableOffset + launch.readableFolders.size();
+  // Aligned: an output shader's image is floats.
+  c.resultOffset = resultOffset_ =
+      (c.readableOffset + launch.readableFolders.size() + kResultAlignment - 1) / kResultAlignment * kResultAlignment;
   c.resultCapacity = resultCapacity_ = launch.resultCapacity;
   if (launch.resultSeed) std::memcpy(bytes + resultOffset_, launch.resultSeed, resultCapacity_);
   c.quarantineCount = uint32_t(std::min<size_t>(launch.quarantined.size(), kMaxQuarantined));
