@@ -79,6 +79,7 @@ bool LibraryRegistry::link(const std::string& name, const SourceLocation& at) {
   LinkedLibraryFile library;
   library.path = path;
   library.canonical = real;
+  library.linkedAt = at;
   library.sandboxed = !paths_.loadEverything && paths_.trust.sandboxes(real);
   if (library.sandboxed) {
     std::string problem;

@@ -42,6 +42,7 @@ struct LinkedLibraryFile {
   std::string path;       // as found
   std::string canonical;  // symlinks resolved: what trust and identity are decided on
   bool sandboxed = false;
+  SourceLocation linkedAt;                  // the `link` statement that loaded it first
   void* handle = nullptr;                   // dlopen handle; null when sandboxed
   std::unordered_set<std::string> exports;  // sandboxed: the names its symbol table defines
 };

@@ -37,11 +37,13 @@ std::string writeSceneSnapshot(const db::Database& db, const plugins::LibraryReg
     if (lines) lines->mark(line, at);
   };
   for (const plugins::LinkedLibraryFile& library : libraries.libraries()) {
+    markElement(library.linkedAt);
     out += "link ";
     format.string(library.canonical);
     out += '\n';
   }
   for (const auto& [name, declaration] : db.declarations()) {
+    markElement(declaration->location);
     format.declaration(*declaration);
     out += '\n';
   }

@@ -5,6 +5,8 @@
 // worker hands back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -90,6 +92,28 @@ TEST(SceneSnapshot, ElementsKeepTheirTagsAndObjectsLoseTheirGeometry) {
   }
   EXPECT_FALSE(worker.session->database().find("b"));
   EXPECT_EQ(worker.session->database().maxTag(), db.maxTag());
+}
+
+// A worker's message about a line of its snapshot names where that line came from: an
+// element's definition, a declaration's, or the `link` statement of a library.
+TEST(SceneSnapshot, EveryLineLeadsBackToTheScene) {
+  SessionOptions options;
+  options.libraryPaths = {SANDRAY_TEST_SHADER_DIR};
+  SceneRun host(options);
+  host.session->parseText("link \"test_shaders.so\"\n"
+                          "declare shader color \"d\" (color \"c\") version 1 end declare\n"
+                          "options \"a\" end options\n",
+                          "scene.mi");
+  ASSERT_TRUE(host.errors().empty()) << host.errors().front();
+  sandbox::SnapshotLines lines;
+  const std::string text = sandbox::writeSceneSnapshot(host.session->database(), host.session->libraries(), {}, &lines);
+  auto lineOf = [&](const std::string& what) {
+    return uint32_t(1 + std::count(text.begin(), text.begin() + ptrdiff_t(text.find(what)), '\n'));
+  };
+  EXPECT_EQ(lines.at(lineOf("link ")).str(), "scene.mi:1:1") << text;
+  EXPECT_EQ(lines.at(lineOf("declare shader")).str(), "scene.mi:2:1") << text;
+  EXPECT_EQ(lines.at(lineOf("options \"a\"")).str(), "scene.mi:3:1") << text;
+  EXPECT_EQ(lines.translate("<sandbox snapshot>:" + std::to_string(lineOf("link ")) + ":1"), "scene.mi:1:1");
 }
 
 // Two threads hand a turn back and forth, never spinning, so every wait that does not find
