@@ -56,7 +56,7 @@ target_compile_definitions(sandray_image PRIVATE
 install(TARGETS sandray_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sandray)
 
 # The renderer: scene compilation to Embree, eye rays, shading through the plugin host, output.
-add_library(sandray_renderer STATIC render/render_scene.cpp render/scene_arena.cpp render/stale_segments.cpp render/renderer.cpp render/renderer_lights.cpp render/renderer_outputs.cpp render/unbuilt_features.cpp render/ray_visibility.cpp
+add_library(sandray_renderer STATIC render/render_scene.cpp render/scene_arena.cpp render/stale_segments.cpp render/renderer.cpp render/renderer_lights.cpp render/renderer_outputs.cpp render/frame_buffers.cpp render/unbuilt_features.cpp render/ray_visibility.cpp
             render/renderer_rays.cpp render/renderer_textures.cpp)
 add_library(sandray::renderer ALIAS sandray_renderer)
 target_link_libraries(sandray_renderer PUBLIC sandray::session sandray::image sandray::render_core embree TBB::tbb

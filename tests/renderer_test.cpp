@@ -996,6 +996,42 @@ TEST(Renderer, ASandboxedOutputShaderThatCrashesLeavesTheImageAsRendered) {
   EXPECT_EQ(workers.failures()[0].outcome, sandbox::Outcome::Signaled);
 }
 
+// `framebuffer` statements (mental ray 3.10): the primary buffer is the colour image and a
+// `z` buffer the depth, each written to its file after the output statements; a later
+// statement of the same name changes the same buffer.
+TEST(Renderer, PrimaryAndDepthFrameBuffersAreWrittenToTheirFiles) {
+  const std::string stem = "/tmp/sandray_fb_" + std::to_string(getpid());
+  RenderSession session;
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" samples 0 0 end options\n"
+                   "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16\n"
+                   "  framebuffer \"main\" datatype \"rgba_fp\" filtering true filename \"" + stem + "_old.exr\" primary true\n"
+                   "  framebuffer \"depth\" datatype \"z\" filename \"" + stem + "_z.exr\"\n"
+                   "  output \"+rgba\" \"t_output_invert\" ()\n"
+                   "  framebuffer \"main\" filename \"" + stem + "_main.exr\"\nend camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+                   "material \"m\" \"t_const\" (\"value\" 1 0.5 0.25 1) end material\n"
+                   "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "instance \"q\" \"quad\" material \"m\" end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  EXPECT_NE(access((stem + "_old.exr").c_str(), F_OK), 0);  // renamed by the later statement
+  auto read = [](const std::string& path, int channels) {
+    std::vector<float> px(size_t(16) * 16 * channels, -1.0f);
+    auto in = OIIO::ImageInput::open(path);
+    EXPECT_TRUE(in) << path;
+    if (in) in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, px.data());
+    std::remove(path.c_str());
+    return px;
+  };
+  const std::vector<float> main = read(stem + "_main.exr", 4), z = read(stem + "_z.exr", 1);
+  const size_t on = size_t(8) * 16 + 8;
+  EXPECT_FLOAT_EQ(main[on * 4 + 0], 0.0f);  // after the output shader: 1 - 1
+  EXPECT_FLOAT_EQ(main[on * 4 + 1], 0.5f);
+  EXPECT_FLOAT_EQ(z[on], 5.0f);
+}
+
 // Lambert's formula for the irradiance at (px, py, 0) (normal +z) from a polygon of
 // radiance 1: E = 1/2 |sum_i angle(r_i, r_i+1) n.(r_i x r_i+1) / |r_i x r_i+1||.
 double polygonIrradiance(const std::vector<std::array<double, 3>>& corners, double px, double py) {

@@ -168,9 +168,13 @@ TEST(UnbuiltFeatures, CameraFrameBuffersPassesAndFields) {
   Rendered r = render("field even", "", "", "", "",
                       "framebuffer \"fb\" datatype \"rgba\" filename \"fb.exr\"\npass \"p\"");
   ASSERT_EQ(r.unbuilt.size(), 3u) << all(r);
-  EXPECT_TRUE(says(r, "render: user frame buffers: not built yet, they are neither rendered nor written (camera "
-                      "\"cam\")"))
+  EXPECT_TRUE(says(r, "render: user frame buffers and frame buffers other than the primary one and depth: not built "
+                      "yet, they are neither rendered nor written (camera \"cam\")"))
       << all(r);
+  // The primary buffer and a depth buffer are rendered: nothing to say about them.
+  EXPECT_TRUE(render("", "", "", "", "",
+                     "framebuffer \"main\" datatype \"rgba\" primary on\nframebuffer \"d\" datatype \"z\"")
+                  .unbuilt.empty());
   EXPECT_TRUE(says(r, "render passes")) << all(r);
   EXPECT_TRUE(says(r, "render: field rendering: not built yet, whole frames are rendered (options \"opt\")")) << all(r);
   EXPECT_TRUE(render("field off").unbuilt.empty());

@@ -4,6 +4,7 @@
 // before and after the shader.
 #include <algorithm>
 
+#include "render/frame_buffers.h"
 #include "render/renderer.h"
 
 namespace sandray::render {
@@ -36,6 +37,18 @@ bool RenderOutput::wantsDepth() const {
 }
 
 std::vector<RenderOutput> Renderer::outputsOf(const mi::Element& camera) const {
+  // The options' premultiply, gamma, dither, desaturate and colorclip, for every file.
+  auto withOptions = [&](OutputSettings settings) {
+    if (!options_) return settings;
+    settings.premultiply = !options_->nopremult;
+    settings.gamma = options_->gamma > 0 ? options_->gamma : 1;
+    settings.dither = options_->dither != 0;
+    settings.desaturate = options_->desaturate != 0;
+    settings.colorClip = options_->colorclip == 1   ? OutputSettings::ColorClip::Alpha
+                         : options_->colorclip == 2 ? OutputSettings::ColorClip::Raw
+                                                    : OutputSettings::ColorClip::Rgb;
+    return settings;
+  };
   std::vector<RenderOutput> out;
   bool anyFile = false;
   OutputSettings firstFile;
@@ -59,15 +72,22 @@ std::vector<RenderOutput> Renderer::outputsOf(const mi::Element& camera) const {
       o.settings.dataType.erase(0, 1);
     o.settings.path = strings.back();
     if (strings.size() >= 3) o.settings.fileType = strings[1];
-    if (options_) {
-      o.settings.premultiply = !options_->nopremult;
-      o.settings.gamma = options_->gamma > 0 ? options_->gamma : 1;
-      o.settings.dither = options_->dither != 0;
-      o.settings.desaturate = options_->desaturate != 0;
-      o.settings.colorClip = options_->colorclip == 1   ? OutputSettings::ColorClip::Alpha
-                             : options_->colorclip == 2 ? OutputSettings::ColorClip::Raw
-                                                        : OutputSettings::ColorClip::Rgb;
-    }
+    o.settings = withOptions(o.settings);
+    if (!anyFile) firstFile = o.settings;
+    anyFile = true;
+    out.push_back(o);
+  }
+  // The frame buffers sandray renders, after the output statements (mental ray writes them
+  // once output shading is done).
+  for (const FrameBuffer& fb : frameBuffersOf(camera)) {
+    if (!fb.rendered() || fb.fileName.empty()) continue;
+    RenderOutput o;
+    o.index = -1;
+    o.settings = withOptions(OutputSettings{});
+    o.settings.dataType = fb.isDepth() ? "z" : fb.dataType;
+    o.settings.path = fb.fileName;
+    o.settings.fileType = fb.fileType;
+    o.settings.premultiply = fb.premultiplied && (!options_ || !options_->nopremult);
     if (!anyFile) firstFile = o.settings;
     anyFile = true;
     out.push_back(o);

@@ -4,6 +4,8 @@
 #include <set>
 #include <string>
 
+#include "render/frame_buffers.h"
+
 namespace sandray::render {
 namespace {
 
@@ -30,7 +32,7 @@ constexpr std::array<FeatureText, size_t(Feature::Count)> kTexts = {{
     {"subdivision surfaces", "they are not rendered"},
     {"hair", "it is not rendered"},
     {"objects read from files on demand", "they are not rendered"},
-    {"user frame buffers", "they are neither rendered nor written"},
+    {"user frame buffers and frame buffers other than the primary one and depth", "they are neither rendered nor written"},
     {"render passes", "the camera renders the scene once, without them"},
     {"field rendering", "whole frames are rendered"},
 }};
@@ -107,8 +109,9 @@ void checkOptions(const mi::Element& options, Findings& found) {
 }
 
 void checkCamera(const mi::Element& camera, Findings& found) {
+  for (const FrameBuffer& fb : frameBuffersOf(camera))
+    if (!fb.rendered()) found.add(Feature::FrameBuffers, camera, fb.at);
   for (const mi::Statement& s : camera.statements) {
-    if (s.keyword == "framebuffer") found.add(Feature::FrameBuffers, camera, s.location);
     if (s.keyword == "pass") found.add(Feature::Passes, camera, s.location);
   }
 }
