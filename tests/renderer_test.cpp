@@ -824,24 +824,56 @@ TEST(Renderer, LensShadersTraceTheEyeRays) {
   }
 }
 
+// A quad of t_const (1 0.5 0.25 1) filling x -3 .. 3, y -2 .. 2 of an orthographic 16 x 16
+// view from 5 units away, the camera's other statements `camera`; sandboxed: every library
+// in sandbox workers.
+struct QuadRender {
+  SceneRun run;
+  render::Renderer renderer{run.session->shaders()};
+  sandbox::WorkerPool workers{run.session->shaders(), run.session->libraries(), sandbox::SandboxSettings{}};
+  static SessionOptions options(bool sandboxed) {
+    SessionOptions o = RenderSession::withTestShaders();
+    if (sandboxed) o.trust.mode = plugins::SandboxMode::All;
+    return o;
+  }
+  explicit QuadRender(const std::string& camera, bool sandboxed = false, const std::string& file = "t.mi")
+      : run(options(sandboxed)) {
+    run.session->builder().setRenderHandler(&renderer);
+    if (sandboxed) {
+      renderer.setSandbox(&workers);
+      run.session->builder().setSandboxedCallHandler(&workers);
+    }
+    run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+             "options \"opt\" samples 0 0 end options\n"
+             "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16\n" + camera + "\nend camera\n"
+             "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+             "material \"m\" \"t_const\" (\"value\" 1 0.5 0.25 1) end material\n"
+             "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+             "instance \"q\" \"quad\" material \"m\" end instance\n"
+             "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
+             "render \"root\" \"cam_i\" \"opt\"\n",
+             file);
+  }
+};
+
+// The 16 x 16 image of `channels` floats in `path` (then removed), top row first.
+std::vector<float> readAndRemove(const std::string& path, int channels) {
+  std::vector<float> px(size_t(16) * 16 * channels, -1.0f);
+  auto in = OIIO::ImageInput::open(path);
+  EXPECT_TRUE(in) << path;
+  if (in) in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, px.data());
+  std::remove(path.c_str());
+  return px;
+}
+
 // A lens shader's sample has the depth of its first mi_trace_eye ray's hit, along the view
 // axis from where the sample's eye ray began: the quad 5 units in front of the camera.
 TEST(Renderer, LensShaderSamplesHaveTheirEyeRaysDepth) {
-  RenderSession session;
   const std::string z = "/tmp/sandray_lens_depth_" + std::to_string(getpid()) + ".exr";
-  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
-                   "options \"opt\" samples 0 0 end options\n"
-                   "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16 output \"z\" \"exr\" \"" + z +
-                   "\"\n  lens \"t_shift_lens\" (\"offset\" 1 0 0)\nend camera\n"
-                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
-                   "material \"m\" \"t_const\" (\"value\" 1 1 1 1) end material\n"
-                   "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
-                   "instance \"q\" \"quad\" material \"m\" end instance\n"
-                   "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
-                   "render \"root\" \"cam_i\" \"opt\"\n");
-  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  QuadRender r("output \"z\" \"exr\" \"" + z + "\"\nlens \"t_shift_lens\" (\"offset\" 1 0 0)");
+  ASSERT_TRUE(r.run.errors().empty()) << r.run.errors().front();
   std::remove(z.c_str());
-  const render::ImageBuffer& depth = session.renderer.depth();
+  const render::ImageBuffer& depth = r.renderer.depth();
   ASSERT_EQ(depth.pixels.size(), size_t(16) * 16);
   for (int x = 0; x < 16; ++x) {
     float wx = (x + 0.5f - 8) * 0.5f + 1;
@@ -893,33 +925,14 @@ TEST(Renderer, FeatureSwitchesTurnShaderKindsOff) {
 // Outputs run in order: a file written before an output shader has the image as rendered,
 // one written after has what the shader made of it (t_output_invert: 1 - r, g, b, depth x 3).
 TEST(Renderer, OutputShadersRunInOrderOnTheFrameBuffers) {
-  const std::string before = "/tmp/sandray_output_" + std::to_string(getpid()) + "_before.exr";
-  const std::string after = "/tmp/sandray_output_" + std::to_string(getpid()) + "_after.exr";
-  const std::string depth = "/tmp/sandray_output_" + std::to_string(getpid()) + "_z.exr";
-  RenderSession session;
-  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
-                   "options \"opt\" samples 0 0 end options\n"
-                   "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16\n"
-                   "  output \"rgba_fp\" \"exr\" \"" + before + "\"\n"
-                   "  output \"+rgba,+z\" \"t_output_invert\" (\"gain\" 3)\n"
-                   "  output \"rgba_fp\" \"exr\" \"" + after + "\"\n"
-                   "  output \"z\" \"exr\" \"" + depth + "\"\nend camera\n"
-                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
-                   "material \"m\" \"t_const\" (\"value\" 1 0.5 0.25 1) end material\n"
-                   "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
-                   "instance \"q\" \"quad\" material \"m\" end instance\n"
-                   "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
-                   "render \"root\" \"cam_i\" \"opt\"\n");
-  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
-  auto read = [](const std::string& path, int channels) {
-    std::vector<float> px(size_t(16) * 16 * channels);
-    auto in = OIIO::ImageInput::open(path);
-    EXPECT_TRUE(in) << path;
-    if (in) in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, px.data());
-    std::remove(path.c_str());
-    return px;
-  };
-  const std::vector<float> b = read(before, 4), a = read(after, 4), z = read(depth, 1);
+  const std::string stem = "/tmp/sandray_output_" + std::to_string(getpid());
+  QuadRender r("output \"rgba_fp\" \"exr\" \"" + stem + "_before.exr\"\n"
+               "output \"+rgba,+z\" \"t_output_invert\" (\"gain\" 3)\n"
+               "output \"rgba_fp\" \"exr\" \"" + stem + "_after.exr\"\n"
+               "output \"z\" \"exr\" \"" + stem + "_z.exr\"");
+  ASSERT_TRUE(r.run.errors().empty()) << r.run.errors().front();
+  const std::vector<float> b = readAndRemove(stem + "_before.exr", 4), a = readAndRemove(stem + "_after.exr", 4),
+                           z = readAndRemove(stem + "_z.exr", 1);
   // The file's row 8 from the top; pixel 8 is on the quad, pixel 0 off it.
   const size_t on = (size_t(8) * 16 + 8), off = size_t(8) * 16;
   EXPECT_FLOAT_EQ(b[on * 4 + 1], 0.5f);
@@ -930,70 +943,36 @@ TEST(Renderer, OutputShadersRunInOrderOnTheFrameBuffers) {
   EXPECT_FLOAT_EQ(a[off * 4 + 0], 1.0f);  // black background, inverted
   EXPECT_FLOAT_EQ(a[off * 4 + 3], 0.0f);
   EXPECT_FLOAT_EQ(z[on], 15.0f);  // 5 units away, times 3
-  EXPECT_FLOAT_EQ(session.renderer.image().pixels[on * 4 + 0], 0.0f);  // the buffer itself changed
+  EXPECT_FLOAT_EQ(r.renderer.image().pixels[on * 4 + 0], 0.0f);  // the buffer itself changed
 }
 
 // An output shader from a sandboxed library runs in a worker of its own on a copy of the
 // frame buffers, which the host takes back checked: the same image as in-process.
 TEST(Renderer, SandboxedOutputShadersRunInAWorkerOfTheirOwn) {
-  SessionOptions o = RenderSession::withTestShaders();
-  o.trust.mode = plugins::SandboxMode::All;
-  SceneRun run(o);
-  render::Renderer renderer(run.session->shaders());
-  sandbox::WorkerPool workers(run.session->shaders(), run.session->libraries(), sandbox::SandboxSettings{});
-  renderer.setSandbox(&workers);
-  run.session->builder().setRenderHandler(&renderer);
-  run.session->builder().setSandboxedCallHandler(&workers);
   const std::string z = "/tmp/sandray_sandboxed_output_" + std::to_string(getpid()) + ".exr";
-  run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
-           "options \"opt\" samples 0 0 end options\n"
-           "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16\n"
-           "  output \"+rgba,+z\" \"t_output_invert\" (\"gain\" 3)\n  output \"z\" \"exr\" \"" + z + "\"\nend camera\n"
-           "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
-           "material \"m\" \"t_const\" (\"value\" 1 0.5 0.25 1) end material\n"
-           "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
-           "instance \"q\" \"quad\" material \"m\" end instance\n"
-           "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
-           "render \"root\" \"cam_i\" \"opt\"\n", "sandboxed.mi");
+  QuadRender r("output \"+rgba,+z\" \"t_output_invert\" (\"gain\" 3)\noutput \"z\" \"exr\" \"" + z + "\"", true);
   std::remove(z.c_str());
-  ASSERT_TRUE(run.errors().empty()) << run.errors().front();
-  EXPECT_TRUE(renderer.statistics().sandboxed);
+  ASSERT_TRUE(r.run.errors().empty()) << r.run.errors().front();
+  EXPECT_TRUE(r.renderer.statistics().sandboxed);
   const size_t on = size_t(8) * 16 + 8, off = size_t(8) * 16;
-  EXPECT_FLOAT_EQ(renderer.image().pixels[on * 4 + 0], 0.0f);
-  EXPECT_FLOAT_EQ(renderer.image().pixels[on * 4 + 2], 0.75f);
-  EXPECT_FLOAT_EQ(renderer.image().pixels[off * 4 + 0], 1.0f);
-  EXPECT_FLOAT_EQ(renderer.depth().pixels[on], 15.0f);
-  EXPECT_TRUE(workers.failures().empty());
+  EXPECT_FLOAT_EQ(r.renderer.image().pixels[on * 4 + 0], 0.0f);
+  EXPECT_FLOAT_EQ(r.renderer.image().pixels[on * 4 + 2], 0.75f);
+  EXPECT_FLOAT_EQ(r.renderer.image().pixels[off * 4 + 0], 1.0f);
+  EXPECT_FLOAT_EQ(r.renderer.depth().pixels[on], 15.0f);
+  EXPECT_TRUE(r.workers.failures().empty());
 }
 
 // A sandboxed output shader that crashes costs its worker, not the render: the failure is
 // reported with the shader's name and the image is written as rendered.
 TEST(Renderer, ASandboxedOutputShaderThatCrashesLeavesTheImageAsRendered) {
-  SessionOptions o = RenderSession::withTestShaders();
-  o.trust.mode = plugins::SandboxMode::All;
-  SceneRun run(o);
-  render::Renderer renderer(run.session->shaders());
-  sandbox::WorkerPool workers(run.session->shaders(), run.session->libraries(), sandbox::SandboxSettings{});
-  renderer.setSandbox(&workers);
-  run.session->builder().setRenderHandler(&renderer);
-  run.session->builder().setSandboxedCallHandler(&workers);
-  run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
-           "options \"opt\" samples 0 0 end options\n"
-           "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16\n"
-           "  output \"+rgba\" \"t_output_crash\" ()\nend camera\n"
-           "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
-           "material \"m\" \"t_const\" (\"value\" 1 0.5 0.25 1) end material\n"
-           "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
-           "instance \"q\" \"quad\" material \"m\" end instance\n"
-           "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
-           "render \"root\" \"cam_i\" \"opt\"\n", "crash.mi");
-  ASSERT_EQ(run.errors().size(), 1u);
-  EXPECT_NE(run.errors()[0].find("crash.mi:5:3: output shader: the sandbox worker failed"), std::string::npos)
-      << run.errors()[0];
-  EXPECT_NE(run.errors()[0].find("t_output_crash"), std::string::npos) << run.errors()[0];
-  EXPECT_FLOAT_EQ(renderer.image().pixels[(size_t(8) * 16 + 8) * 4 + 0], 1.0f);  // as rendered
-  ASSERT_EQ(workers.failures().size(), 1u);
-  EXPECT_EQ(workers.failures()[0].outcome, sandbox::Outcome::Signaled);
+  QuadRender r("output \"+rgba\" \"t_output_crash\" ()", true, "crash.mi");
+  ASSERT_EQ(r.run.errors().size(), 1u);
+  EXPECT_NE(r.run.errors()[0].find("crash.mi:5:1: output shader: the sandbox worker failed"), std::string::npos)
+      << r.run.errors()[0];
+  EXPECT_NE(r.run.errors()[0].find("t_output_crash"), std::string::npos) << r.run.errors()[0];
+  EXPECT_FLOAT_EQ(r.renderer.image().pixels[(size_t(8) * 16 + 8) * 4 + 0], 1.0f);  // as rendered
+  ASSERT_EQ(r.workers.failures().size(), 1u);
+  EXPECT_EQ(r.workers.failures()[0].outcome, sandbox::Outcome::Signaled);
 }
 
 // `framebuffer` statements (mental ray 3.10): the primary buffer is the colour image and a
@@ -1001,31 +980,13 @@ TEST(Renderer, ASandboxedOutputShaderThatCrashesLeavesTheImageAsRendered) {
 // statement of the same name changes the same buffer.
 TEST(Renderer, PrimaryAndDepthFrameBuffersAreWrittenToTheirFiles) {
   const std::string stem = "/tmp/sandray_fb_" + std::to_string(getpid());
-  RenderSession session;
-  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
-                   "options \"opt\" samples 0 0 end options\n"
-                   "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16\n"
-                   "  framebuffer \"main\" datatype \"rgba_fp\" filtering true filename \"" + stem + "_old.exr\" primary true\n"
-                   "  framebuffer \"depth\" datatype \"z\" filename \"" + stem + "_z.exr\"\n"
-                   "  output \"+rgba\" \"t_output_invert\" ()\n"
-                   "  framebuffer \"main\" filename \"" + stem + "_main.exr\"\nend camera\n"
-                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
-                   "material \"m\" \"t_const\" (\"value\" 1 0.5 0.25 1) end material\n"
-                   "object \"quad\" group -3 -2 0 3 -2 0 3 2 0 -3 2 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
-                   "instance \"q\" \"quad\" material \"m\" end instance\n"
-                   "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
-                   "render \"root\" \"cam_i\" \"opt\"\n");
-  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  QuadRender r("framebuffer \"main\" datatype \"rgba_fp\" filtering true filename \"" + stem + "_old.exr\" primary true\n"
+               "framebuffer \"depth\" datatype \"z\" filename \"" + stem + "_z.exr\"\n"
+               "output \"+rgba\" \"t_output_invert\" ()\n"
+               "framebuffer \"main\" filename \"" + stem + "_main.exr\"");
+  ASSERT_TRUE(r.run.errors().empty()) << r.run.errors().front();
   EXPECT_NE(access((stem + "_old.exr").c_str(), F_OK), 0);  // renamed by the later statement
-  auto read = [](const std::string& path, int channels) {
-    std::vector<float> px(size_t(16) * 16 * channels, -1.0f);
-    auto in = OIIO::ImageInput::open(path);
-    EXPECT_TRUE(in) << path;
-    if (in) in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, px.data());
-    std::remove(path.c_str());
-    return px;
-  };
-  const std::vector<float> main = read(stem + "_main.exr", 4), z = read(stem + "_z.exr", 1);
+  const std::vector<float> main = readAndRemove(stem + "_main.exr", 4), z = readAndRemove(stem + "_z.exr", 1);
   const size_t on = size_t(8) * 16 + 8;
   EXPECT_FLOAT_EQ(main[on * 4 + 0], 0.0f);  // after the output shader: 1 - 1
   EXPECT_FLOAT_EQ(main[on * 4 + 1], 0.5f);

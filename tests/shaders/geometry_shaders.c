@@ -3,6 +3,26 @@
  * hole-free polygon and a material, and one that makes nothing. */
 #include <geoshader.h>
 
+/* The triangle (-1,-1) (1,-1) (0,1) as object `name`, with the flags `visible` and the
+ * shadow mode `shadow` */
+static miTag triangle(const char* name, miUint1 visible, miUint1 shadow) {
+    miVector corners[3] = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}};
+    int k;
+    miObject* object = mi_api_object_begin(mi_mem_strdup(name));
+    if (object) {
+        object->visible = visible;
+        object->shadow = shadow;
+    }
+    mi_api_object_group_begin(0);
+    for (k = 0; k < 3; ++k) mi_api_vector_xyz_add(&corners[k]);
+    for (k = 0; k < 3; ++k) mi_api_vertex_add(k);
+    mi_api_poly_begin_tag(1, 0);
+    for (k = 0; k < 3; ++k) mi_api_poly_index_add(k);
+    mi_api_poly_end();
+    mi_api_object_group_end();
+    return mi_api_object_end();
+}
+
 DLLEXPORT int t_geo_misuse_version(void) { return 1; }
 
 /* Each misuse must fail (miFALSE or null) with a message, and none may crash the renderer;
@@ -30,19 +50,7 @@ DLLEXPORT miBoolean t_geo_misuse(miTag* result, miState* state, void* p) {
     failures += mi_api_object_end() == miNULLTAG;   /* broken: not defined */
     failures += !mi_geoshader_add_result(result, 99999);
     mi_info("t_geo_misuse: %d failures", failures);
-    {
-        miVector corners[3] = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}};
-        int k;
-        mi_api_object_begin(mi_mem_strdup("triangle"));
-        mi_api_object_group_begin(0);
-        for (k = 0; k < 3; ++k) mi_api_vector_xyz_add(&corners[k]);
-        for (k = 0; k < 3; ++k) mi_api_vertex_add(k);
-        mi_api_poly_begin_tag(1, 0);
-        for (k = 0; k < 3; ++k) mi_api_poly_index_add(k);
-        mi_api_poly_end();
-        mi_api_object_group_end();
-        return mi_geoshader_add_result(result, mi_api_object_end());
-    }
+    return mi_geoshader_add_result(result, triangle("triangle", 1, 3));
 }
 
 DLLEXPORT int t_geo_nothing_version(void) { return 1; }
@@ -115,19 +123,7 @@ DLLEXPORT int t_geo_invisible_version(void) { return 1; }
 /* A triangle (-1,-1) (1,-1) (0,1) that eye rays do not see and that receives no shadows:
  * the flags a geometry shader sets in its miObject reach the renderer. */
 DLLEXPORT miBoolean t_geo_invisible(miTag* result, miState* state, void* p) {
-    miVector corners[3] = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}};
-    int k;
-    miObject* object = mi_api_object_begin(mi_mem_strdup("invisible"));
     (void)state;
     (void)p;
-    object->visible = miFALSE;
-    object->shadow = 1;
-    mi_api_object_group_begin(0);
-    for (k = 0; k < 3; ++k) mi_api_vector_xyz_add(&corners[k]);
-    for (k = 0; k < 3; ++k) mi_api_vertex_add(k);
-    mi_api_poly_begin_tag(1, 0);
-    for (k = 0; k < 3; ++k) mi_api_poly_index_add(k);
-    mi_api_poly_end();
-    mi_api_object_group_end();
-    return mi_geoshader_add_result(result, mi_api_object_end());
+    return mi_geoshader_add_result(result, triangle("invisible", miFALSE, 1));
 }
