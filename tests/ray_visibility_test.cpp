@@ -129,6 +129,10 @@ TEST(RayVisibility, ReflectionsSeeWhatCastsIntoThem) {
   // `trace off reflection 1`: the mode of its own wins over `trace`.
   s.cardFlags = "material \"green\" visible off trace off reflection 1";
   EXPECT_FLOAT_EQ(render(s).at(kMiddle, kMiddle).g, 1.0f);
+  // `trace off` on the mirror hides it from others' secondary rays, not them from its own.
+  s.cardFlags = "material \"green\" visible off";
+  s.floorFlags = "trace off";
+  EXPECT_FLOAT_EQ(render(s).at(kMiddle, kMiddle).g, 1.0f);
   // A mirror that does not receive reflections (mode 1) shows none: its base colour, black.
   s.cardFlags = "material \"green\" visible off";
   s.floorFlags = "reflection 1";

@@ -35,9 +35,11 @@ VisibilityFlags VisibilityFlags::of(const mi::Element& element) {
     else if (s.keyword == "transparency")
       f.transparency = modeOf(s);
   }
-  f.reflection = first(f.reflection, trace);
-  f.refraction = first(f.refraction, trace);
-  f.transparency = first(f.transparency, trace);
+  // `trace off` hides the object from secondary rays; its own still see the others.
+  const int8_t traced = trace < 0 ? -1 : trace ? 3 : 2;
+  f.reflection = first(f.reflection, traced);
+  f.refraction = first(f.refraction, traced);
+  f.transparency = first(f.transparency, traced);
   return f;
 }
 

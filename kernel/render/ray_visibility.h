@@ -4,8 +4,9 @@
 // casts shadows, appears in reflections, through refractions and transparency) and 2
 // "receive" (that kind of ray from the object sees the casters: it is shadowed, reflects,
 // refracts and looks through to them); `on` is 3, `off` 0, and everything is on by default.
-// `visible` is whether eye rays see it; `trace on|off` sets the three secondary modes at
-// once, and a mode of its own in the same element wins over it.
+// `visible` is whether eye rays see it; `trace off` hides it from the three kinds of secondary
+// rays (mode 2 each: its own rays still see the others), and a mode of its own in the same
+// element wins over it.
 //
 // Renderers apply the cast bits as Embree geometry masks on the instances and the receive
 // bits as the masks of the rays an instance's shading sends (a ray with mask 0 sees nothing:
