@@ -171,9 +171,11 @@ TEST(UnbuiltFeatures, CameraFrameBuffersPassesAndFields) {
   EXPECT_TRUE(says(r, "render: user frame buffers and frame buffers other than the primary one and depth: not built "
                       "yet, they are neither rendered nor written (camera \"cam\")"))
       << all(r);
-  // The primary buffer and a depth buffer are rendered: nothing to say about them.
+  // The primary buffer and a depth buffer are rendered, and a buffer with no file is missed
+  // by no one: nothing to say about them.
   EXPECT_TRUE(render("", "", "", "", "",
-                     "framebuffer \"main\" datatype \"rgba\" primary on\nframebuffer \"d\" datatype \"z\"")
+                     "framebuffer \"main\" datatype \"rgba\" primary on\nframebuffer \"d\" datatype \"z\"\n"
+                     "framebuffer \"u\" datatype \"rgba\" user on")
                   .unbuilt.empty());
   EXPECT_TRUE(says(r, "render passes")) << all(r);
   EXPECT_TRUE(says(r, "render: field rendering: not built yet, whole frames are rendered (options \"opt\")")) << all(r);

@@ -110,7 +110,7 @@ void checkOptions(const mi::Element& options, Findings& found) {
 
 void checkCamera(const mi::Element& camera, Findings& found) {
   for (const FrameBuffer& fb : frameBuffersOf(camera))
-    if (!fb.rendered()) found.add(Feature::FrameBuffers, camera, fb.at);
+    if (!fb.rendered() && !fb.fileName.empty()) found.add(Feature::FrameBuffers, camera, fb.at);  // a file expected
   for (const mi::Statement& s : camera.statements) {
     if (s.keyword == "pass") found.add(Feature::Passes, camera, s.location);
   }
