@@ -124,9 +124,13 @@ TEST(UnbuiltFeatures, LightsWithShadowMapsAndObjectShapes) {
       "light \"sm\" \"t_const\" () origin 0 0 -3 shadowmap on end light\n"
       "instance \"sm_i\" \"sm\" end instance\n"
       "light \"ol\" \"t_const\" () origin 0 0 -3 user 2 2 end light\n"
-      "instance \"ol_i\" \"ol\" end instance\n";
-  Rendered r = render("", lights, "\"sm_i\" \"ol_i\"");
-  ASSERT_EQ(r.unbuilt.size(), 2u) << all(r);
+      "instance \"ol_i\" \"ol\" end instance\n"
+      "light \"vis\" \"t_const\" () origin 0 0 -3 rectangle 1 0 0 0 1 0 2 2 visible on end light\n"
+      "instance \"vis_i\" \"vis\" end instance\n";
+  Rendered r = render("", lights, "\"sm_i\" \"ol_i\" \"vis_i\"");
+  ASSERT_EQ(r.unbuilt.size(), 3u) << all(r);
+  EXPECT_TRUE(says(r, "render: visible area lights: not built yet, their shapes are not seen by eye rays (light \"vis\")"))
+      << all(r);
   EXPECT_TRUE(says(r, "render: shadow maps: not built yet, these lights cast ray-traced shadows instead (light \"sm\")"))
       << all(r);
   EXPECT_TRUE(says(r, "object and user area lights: not built yet")) << all(r);

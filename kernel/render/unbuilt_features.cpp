@@ -11,7 +11,7 @@ namespace {
 
 enum class Feature {
   FinalGather, GlobalIllumination, Caustics, MotionBlur, Displacement, Contours, LightMaps, ShadowMaps,
-  ObjectLights, FreeForm, Subdivision, Hair, ObjectFiles, FrameBuffers, Passes, Fields, Count
+  ObjectLights, VisibleLights, FreeForm, Subdivision, Hair, ObjectFiles, FrameBuffers, Passes, Fields, Count
 };
 
 struct FeatureText {
@@ -28,6 +28,7 @@ constexpr std::array<FeatureText, size_t(Feature::Count)> kTexts = {{
     {"light maps", "the light-map shaders do not run"},
     {"shadow maps", "these lights cast ray-traced shadows instead"},
     {"object and user area lights", "these lights shine from their origin, as point lights"},
+    {"visible area lights", "their shapes are not seen by eye rays"},
     {"free-form surfaces", "they are not rendered"},
     {"subdivision surfaces", "they are not rendered"},
     {"hair", "it is not rendered"},
@@ -142,6 +143,13 @@ void checkLight(const mi::Element& light, bool shadowMaps, Findings& found) {
     found.add(Feature::ShadowMaps, light, map->location);
   for (const char* shape : {"object", "user"})
     if (const mi::Statement* s = find(light, shape)) found.add(Feature::ObjectLights, light, s->location);
+  const mi::Statement* visible = find(light, "visible");
+  if (switchedOn(visible))
+    for (const char* shape : {"rectangle", "disc", "sphere", "cylinder", "object", "user"})
+      if (find(light, shape)) {
+        found.add(Feature::VisibleLights, light, visible->location);
+        break;
+      }
 }
 
 void checkMaterial(const mi::Element& material, Findings& found) {
