@@ -85,6 +85,19 @@ TEST(UnbuiltFeatures, StringOptionsAndModesCountAsSwitchingOn) {
   EXPECT_TRUE(render("finalgather on\n\"finalgather\" off").unbuilt.empty());
 }
 
+TEST(UnbuiltFeatures, DiagnosticsStateShadersAndOldFrameBuffersInTheOptions) {
+  Rendered r = render("diagnostic samples on\ndiagnostic grid object 1\nstate \"t_const\" ()\nframe buffer 0 \"rgba\"\n"
+                      "irradiance particles on\ninheritance \"t_const\"");
+  ASSERT_TRUE(r.errors.empty()) << r.errors.front();
+  EXPECT_TRUE(r.imageRendered);
+  EXPECT_TRUE(says(r, "render: diagnostic modes: not built yet, the image is rendered as usual (options \"opt\" and 1 more)"))
+      << all(r);
+  EXPECT_TRUE(says(r, "render: state shaders: not built yet, they do not run")) << all(r);
+  EXPECT_TRUE(says(r, "irradiance particles")) << all(r);
+  EXPECT_TRUE(says(r, "inheritance shaders")) << all(r);
+  EXPECT_TRUE(render("diagnostic samples off\ndiagnostic grid off").unbuilt.empty());
+}
+
 TEST(UnbuiltFeatures, MotionBlurOnlyWhenTheShutterOpensOnSomethingThatMoves) {
   const std::string moving = "motion transform 1 0 0 0 0 1 0 0 0 0 1 0 0.5 0 0 1";
   Rendered open = render("shutter 0 1", "", "", "", moving);

@@ -10,8 +10,8 @@ namespace sandray::render {
 namespace {
 
 enum class Feature {
-  FinalGather, GlobalIllumination, Caustics, MotionBlur, Displacement, Contours, LightMaps, ShadowMaps,
-  ObjectLights, VisibleLights, FreeForm, Subdivision, Hair, ObjectFiles, FrameBuffers, Passes, Fields, Count
+  FinalGather, GlobalIllumination, Caustics, IrradianceParticles, MotionBlur, Displacement, Contours, LightMaps, ShadowMaps,
+  ObjectLights, VisibleLights, FreeForm, Subdivision, Hair, ObjectFiles, FrameBuffers, Passes, Fields, Diagnostics, StateShaders, Inheritance, AutoVolume, Count
 };
 
 struct FeatureText {
@@ -22,6 +22,7 @@ constexpr std::array<FeatureText, size_t(Feature::Count)> kTexts = {{
     {"final gathering", "the image has no indirect light from it"},
     {"global illumination (photon maps)", "the image has no indirect light from photons"},
     {"caustics", "the image has no caustic light"},
+    {"irradiance particles", "the image has no indirect light from them"},
     {"motion blur", "everything is rendered where its transform and vertices place it, unblurred"},
     {"displacement", "displaced surfaces are rendered undisplaced"},
     {"contour rendering", "no contours are drawn"},
@@ -36,6 +37,10 @@ constexpr std::array<FeatureText, size_t(Feature::Count)> kTexts = {{
     {"user frame buffers and frame buffers other than the primary one and depth", "they are neither rendered nor written"},
     {"render passes", "the camera renders the scene once, without them"},
     {"field rendering", "whole frames are rendered"},
+    {"diagnostic modes", "the image is rendered as usual"},
+    {"state shaders", "they do not run"},
+    {"inheritance shaders", "flags and materials are inherited the standard way"},
+    {"automatic volumes (autovolume)", "rays are in the volumes the materials' volume lists give"},
 }};
 
 const mi::Statement* find(const mi::Element& e, const char* keyword) { return mi::lastStatement(e, keyword); }
@@ -100,13 +105,20 @@ class Findings {
 
 void checkOptions(const mi::Element& options, Findings& found) {
   const std::pair<const char*, Feature> switches[] = {
-      {"finalgather", Feature::FinalGather}, {"globillum", Feature::GlobalIllumination}, {"caustic", Feature::Caustics}};
+      {"finalgather", Feature::FinalGather}, {"globillum", Feature::GlobalIllumination}, {"caustic", Feature::Caustics},
+      {"irradiance particles", Feature::IrradianceParticles}, {"autovolume", Feature::AutoVolume}};
   for (const auto& [name, feature] : switches)
     if (const mi::Statement* s = option(options, name); switchedOn(s)) found.add(feature, options, s->location);
   for (const char* contour : {"contour store", "contour contrast"})
     if (const mi::Statement* s = find(options, contour)) found.add(Feature::Contours, options, s->location);
   if (const mi::Statement* field = find(options, "field"); switchedOn(field))
     found.add(Feature::Fields, options, field->location);
+  for (const mi::Statement& s : options.statements) {
+    if (s.keyword.rfind("diagnostic ", 0) == 0 && switchedOn(&s)) found.add(Feature::Diagnostics, options, s.location);
+    if (s.keyword == "state" && !s.shaders.empty()) found.add(Feature::StateShaders, options, s.location);
+    if (s.keyword == "inheritance") found.add(Feature::Inheritance, options, s.location);
+    if (s.keyword == "frame buffer") found.add(Feature::FrameBuffers, options, s.location);
+  }
 }
 
 void checkCamera(const mi::Element& camera, Findings& found) {
