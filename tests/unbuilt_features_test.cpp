@@ -183,8 +183,9 @@ TEST(UnbuiltFeatures, GeometryThatIsNotRenderedIsCountedOncePerObject) {
 
 TEST(UnbuiltFeatures, CameraFrameBuffersPassesAndFields) {
   Rendered r = render("field even", "", "", "", "",
-                      "framebuffer \"fb\" datatype \"rgba\" filename \"fb.exr\"\npass \"p\"");
-  ASSERT_EQ(r.unbuilt.size(), 3u) << all(r);
+                      "framebuffer \"fb\" datatype \"rgba\" filename \"fb.exr\"\npass \"p\"\nlookat 0 0 0 0 1 0");
+  ASSERT_EQ(r.unbuilt.size(), 4u) << all(r);
+  EXPECT_TRUE(says(r, "the camera's lookat: not built yet")) << all(r);
   EXPECT_TRUE(says(r, "render: user frame buffers and frame buffers other than the primary one and depth: not built "
                       "yet, they are neither rendered nor written (camera \"cam\")"))
       << all(r);

@@ -11,7 +11,7 @@ namespace {
 
 enum class Feature {
   FinalGather, GlobalIllumination, Caustics, IrradianceParticles, MotionBlur, Displacement, Contours, LightMaps, ShadowMaps,
-  ObjectLights, VisibleLights, FreeForm, Subdivision, Hair, ObjectFiles, FrameBuffers, Passes, Fields, Diagnostics, StateShaders, Inheritance, AutoVolume, Count
+  ObjectLights, VisibleLights, FreeForm, Subdivision, Hair, ObjectFiles, FrameBuffers, Passes, Fields, Diagnostics, StateShaders, Inheritance, AutoVolume, LookAt, Count
 };
 
 struct FeatureText {
@@ -41,6 +41,7 @@ constexpr std::array<FeatureText, size_t(Feature::Count)> kTexts = {{
     {"state shaders", "they do not run"},
     {"inheritance shaders", "flags and materials are inherited the standard way"},
     {"automatic volumes (autovolume)", "rays are in the volumes the materials' volume lists give"},
+    {"the camera's lookat", "the camera instance's transform alone places the camera"},
 }};
 
 const mi::Statement* find(const mi::Element& e, const char* keyword) { return mi::lastStatement(e, keyword); }
@@ -126,6 +127,7 @@ void checkCamera(const mi::Element& camera, Findings& found) {
     if (!fb.rendered() && !fb.fileName.empty()) found.add(Feature::FrameBuffers, camera, fb.at);  // a file expected
   for (const mi::Statement& s : camera.statements) {
     if (s.keyword == "pass") found.add(Feature::Passes, camera, s.location);
+    if (s.keyword == "lookat") found.add(Feature::LookAt, camera, s.location);
   }
 }
 
