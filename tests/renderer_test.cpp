@@ -1048,6 +1048,64 @@ TEST(Renderer, RectangleAreaLightMatchesLambertsPolygonFormula) {
   EXPECT_EQ(lightSamples, 64u * 1024u);
 }
 
+// An object light: its samples lie on an instance's triangles, uniform by area. A 2 x 2 square
+// object (two triangles) 2 above the plane, unseen by the camera, lights it as the rectangle
+// light above does: Lambert's closed form.
+TEST(Renderer, ObjectAreaLightMatchesLambertsPolygonFormula) {
+  RenderSession session;
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" samples 0 0 end options\n"
+                   "camera \"cam\" focal infinity aperture 4 aspect 1 resolution 8 8 end camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -10 1 end instance\n"
+                   "object \"square\" group -1 -1 0 1 -1 0 1 1 0 -1 1 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "instance \"sq_i\" \"square\" visible off transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -2 1 end instance\n"
+                   "light \"obj\" \"t_area_light\" (\"radiance\" 1 1 1, \"normal\" 0 0 -1, \"area\" 4, \"shadow\" on)\n"
+                   "  origin 0 0 0 object \"sq_i\" 32 32 end light\n"
+                   "instance \"l_i\" \"obj\" end instance\n"
+                   "material \"m\" \"t_lambert\" (\"diffuse\" 1 1 1, \"lights\" [\"l_i\"]) end material\n"
+                   "object \"plane\" group -4 -4 0 4 -4 0 4 4 0 -4 4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "instance \"p\" \"plane\" material \"m\" end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"l_i\" \"p\" \"sq_i\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  std::string warned;
+  for (const std::string& w : session.run.warnings()) warned += w + "\n";
+  EXPECT_TRUE(session.run.warnings().size() <= 1u) << warned;  // at most "no output"
+  const std::vector<float>& im = session.renderer.image().pixels;
+  double worst = 0;
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      double px = (x + 0.5 - 4) * 0.5, py = (y + 0.5 - 4) * 0.5;
+      double expected = polygonIrradiance({{-1, -1, 2}, {1, -1, 2}, {1, 1, 2}, {-1, 1, 2}}, px, py);
+      worst = std::max(worst, std::fabs(im[(size_t(y) * 8 + x) * 4] - expected) / expected);
+    }
+  EXPECT_LT(worst, 0.02);  // 1024 samples per point, stratified over the running area
+  EXPECT_EQ(session.renderer.statistics().lightSamples, 64u * 1024u);
+}
+
+// An object light whose instance the render does not reach shines from its origin, and says so.
+TEST(Renderer, AnObjectLightWithoutItsInstanceIsAPointLight) {
+  RenderSession session;
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" samples 0 0 end options\n"
+                   "camera \"cam\" focal infinity aperture 4 aspect 1 resolution 8 8 end camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -10 1 end instance\n"
+                   "light \"obj\" \"t_point_light\" (\"color\" 1 1 1) origin 0 0 2 object \"nowhere\" 4 4 end light\n"
+                   "instance \"l_i\" \"obj\" end instance\n"
+                   "material \"m\" \"t_lambert\" (\"diffuse\" 1 1 1, \"lights\" [\"l_i\"]) end material\n"
+                   "object \"plane\" group -4 -4 0 4 -4 0 4 4 0 -4 4 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "instance \"p\" \"plane\" material \"m\" end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"l_i\" \"p\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n", "lonely.mi");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  bool said = false;
+  for (const std::string& w : session.run.warnings())
+    said = said || w.find("lonely.mi:6:1: light \"obj\": its object \"nowhere\" is not an object instance") == 0;
+  EXPECT_TRUE(said);
+  EXPECT_EQ(session.renderer.statistics().lightSamples, 64u);
+  EXPECT_NEAR(session.renderer.image().pixels[(size_t(4) * 8 + 4) * 4], 2 / std::sqrt(0.125 + 4), 1e-4);
+}
+
 // A light shader that returns 2 ends its light's sample loop: one sample per point instead
 // of 32 x 32, and the shader's average is over that one (colour times the cosine).
 TEST(Renderer, ALightShaderReturningTwoTakesNoMoreSamples) {

@@ -146,7 +146,7 @@ TEST(UnbuiltFeatures, LightsWithShadowMapsAndObjectShapes) {
       << all(r);
   EXPECT_TRUE(says(r, "render: shadow maps: not built yet, these lights cast ray-traced shadows instead (light \"sm\")"))
       << all(r);
-  EXPECT_TRUE(says(r, "object and user area lights: not built yet")) << all(r);
+  EXPECT_TRUE(says(r, "user area lights: not built yet")) << all(r);
   EXPECT_TRUE(says(r, "(light \"ol\")")) << all(r);
   // Shadow maps switched off in the options, or no shadows at all: nothing to miss.
   EXPECT_EQ(render("shadowmap off", lights, "\"sm_i\"").unbuilt.size(), 0u);

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "render/ray_math.h"
 #include "render/triangulate.h"
 #include "shader.h"
 
@@ -382,6 +383,9 @@ bool RenderScene::reserveArena(const db::Database& db, const std::vector<db::Tag
       needed += bytes;
   }
   needed += (instances_.size() * sizeof(SceneInstance) + lights_.size() * sizeof(SceneLight)) * 2;
+  // Object lights' triangles: about as many bytes as their meshes.
+  for (const auto& [light, instance] : objectLights_)
+    if (const db::StoredElement* object = db.get(instances_[instance].object)) needed += meshSize(object->element).bytes();
   if (arena_ && !grow && arena_->freeBytes() > needed + needed / 4) return true;
   // A new, larger arena: every mesh is built again in it (their BVHs read the old one).
   size_t bytes = std::max<size_t>(64u << 20, 2 * (live + needed));
@@ -448,7 +452,68 @@ void RenderScene::addLight(const db::StoredElement& instance, const db::StoredEl
       l.samplesU = l.samplesV = 1;
       break;
   }
+  // `object "instance" [u v]`: the light's samples lie on that instance's triangles.
+  if (const mi::Statement* object = find(light.element, "object");
+      object && !object->args.empty() && object->args[0].kind == mi::Value::Kind::String) {
+    l.area = AreaShape::Object;
+    l.samplesU = object->args.size() > 1 ? std::max(1, int(object->args[1].number)) : 1;
+    l.samplesV = object->args.size() > 2 ? std::max(1, int(object->args[2].number)) : 1;
+    objectLightNames_.emplace_back(lights_.size(), object->args[0].text);
+  }
   lights_.push_back(l);
+}
+
+void RenderScene::resolveObjectLights(const db::Database& db) {
+  objectLights_.clear();
+  for (const auto& [light, name] : objectLightNames_) {
+    const db::StoredElement* instance = db.find(name);
+    auto it = std::find_if(instances_.begin(), instances_.end(),
+                           [&](const SceneInstance& si) { return instance && si.instance == instance->tag; });
+    if (it != instances_.end()) {
+      objectLights_.emplace_back(light, size_t(it - instances_.begin()));
+      continue;
+    }
+    SceneLight& l = lights_[light];
+    l.area = AreaShape::None;
+    l.samplesU = l.samplesV = 1;
+    const db::StoredElement* element = db.get(l.light);
+    messages_.warning(Module::Render, element ? element->element.location : SourceLocation{},
+                      "light \"" + (element ? element->element.name : std::string()) + "\": its object \"" + name +
+                          "\" is not an object instance the render reaches; it shines from its origin, as a point light");
+  }
+  objectLightNames_.clear();
+}
+
+bool RenderScene::publishLightTriangles(const std::vector<SceneInstance>& instances) {
+  size_t triangles = 0;
+  for (const auto& [light, instance] : objectLights_) triangles += instances[instance].mesh->triangles();
+  if (!arena_->allocate(tables_->lightTriangles, triangles * kLightTriangleFloats)) return false;
+  size_t at = 0;
+  for (const auto& [light, index] : objectLights_) {
+    const SceneInstance& si = instances[index];
+    const Mesh& mesh = *si.mesh;
+    SceneLight& l = tables_->lights[light];
+    l.firstTriangle = uint32_t(at / kLightTriangleFloats);
+    l.triangleCount = uint32_t(mesh.triangles());
+    double total = 0;
+    for (size_t t = 0; t < mesh.triangles(); ++t) {
+      Vec3 p[3];
+      for (int k = 0; k < 3; ++k) {
+        const float* v = &mesh.positions[size_t(mesh.indices[3 * t + k]) * 4];
+        p[k] = transformPoint(si.localToWorld, Vec3{v[0], v[1], v[2]});
+      }
+      const Vec3 n = cross(Vec3{p[1].x - p[0].x, p[1].y - p[0].y, p[1].z - p[0].z},
+                           Vec3{p[2].x - p[0].x, p[2].y - p[0].y, p[2].z - p[0].z});
+      total += 0.5 * std::sqrt(double(dot(n, n)));
+      float* out = &tables_->lightTriangles[at];
+      for (int k = 0; k < 3; ++k) out[3 * k] = p[k].x, out[3 * k + 1] = p[k].y, out[3 * k + 2] = p[k].z;
+      out[9] = float(total);
+      at += kLightTriangleFloats;
+    }
+    // An object without area has nothing to sample: its light shines from its origin.
+    if (total <= 0) l.area = AreaShape::None, l.samplesU = l.samplesV = 1, l.triangleCount = 0;
+  }
+  return true;
 }
 
 int RenderScene::lightListOf(const db::Database& db, const mi::Element& instance, int inherited) {
@@ -536,12 +601,15 @@ bool RenderScene::compile(const db::Database& db, const db::StoredElement& root)
   traceable_ = false;
   instances_.clear();
   lights_.clear();
+  objectLightNames_.clear();
+  objectLights_.clear();
   lightInstances_.clear();
   lightLists_.clear();
   instanceLightLists_.clear();
   if (top_) rtcReleaseScene(top_);
   top_ = nullptr;
   if (!walk(db, root, kIdentity, -1, db::kNullTag, InheritedVisibility{}, 0)) return false;
+  resolveObjectLights(db);
   for (const SceneLight& l : lights_)
     if (std::find(lightInstances_.begin(), lightInstances_.end(), l.instance) == lightInstances_.end())
       lightInstances_.push_back(l.instance);
@@ -646,6 +714,7 @@ bool RenderScene::publishTables(const std::vector<SceneInstance>& instances, con
   std::copy(instances.begin(), instances.end(), tables_->instances.begin());
   std::copy(lights.begin(), lights.end(), tables_->lights.begin());
   std::copy(lightInstances_.begin(), lightInstances_.end(), tables_->lightInstances.begin());
+  if (!publishLightTriangles(instances)) return false;
   tables_->compiles = compiles;
   return true;
 }

@@ -46,7 +46,7 @@ struct Mesh {
 };
 
 enum class LightKind { Point, Spot, Directional };
-enum class AreaShape { None, Rectangle, Disc, Sphere, Cylinder };
+enum class AreaShape { None, Rectangle, Disc, Sphere, Cylinder, Object };
 
 struct SceneLight {
   db::Tag instance = db::kNullTag;
@@ -60,6 +60,8 @@ struct SceneLight {
   Vec3 edgeU, edgeV;   // rectangle: the two edges; disc: the normal in edgeU; cylinder: the axis in edgeU
   float radius = 0;    // disc, sphere, cylinder
   int samplesU = 1, samplesV = 1;
+  // Object lights: triangles [firstTriangle, firstTriangle + triangleCount) of SceneTables::lightTriangles.
+  uint32_t firstTriangle = 0, triangleCount = 0;
   int samples() const { return area == AreaShape::None ? 1 : samplesU * samplesV; }
 };
 
@@ -74,6 +76,8 @@ struct SceneInstance {
   boost::interprocess::offset_ptr<const Mesh> mesh;
 };
 
+constexpr size_t kLightTriangleFloats = 10;
+
 // Where a process that maps the arena finds the scene (SceneArena::root()).
 struct SceneTables {
   ArenaArray<SceneInstance> instances;  // index = the Embree instance id
@@ -83,6 +87,9 @@ struct SceneTables {
   // lightListMembers[lightListStarts[k] .. lightListStarts[k + 1]).
   ArenaArray<uint32_t> lightListStarts;
   ArenaArray<uint32_t> lightListMembers;
+  // Object lights' triangles in world space: x y z of three corners, then the area of every
+  // triangle of the light up to and including this one (kLightTriangleFloats each).
+  ArenaArray<float> lightTriangles;
   uint64_t compiles = 0;                // how often the scene was compiled
 };
 
@@ -108,6 +115,7 @@ class RenderScene {
   const ArenaArray<SceneInstance>& instances() const { return tables().instances; }
   const SceneLight* light(db::Tag instance) const;
   const ArenaArray<SceneLight>& lights() const { return tables().lights; }
+  const ArenaArray<float>& lightTriangles() const { return tables().lightTriangles; }
   const SceneArena& arena() const { return *arena_; }
   // The light instances of the scene, in the order they were met.
   const std::vector<unsigned>& lightInstances() const { return lightInstances_; }
@@ -143,6 +151,9 @@ class RenderScene {
   void attachInstances();  // the top-level scene over tables_->instances and bvhs_
   void releaseMesh(db::Tag object);
   void addLight(const db::StoredElement& instance, const db::StoredElement& light, const Matrix4& worldToLocal);
+  // Object lights: the instance whose triangles each one samples (by name until the walk is done).
+  void resolveObjectLights(const db::Database& db);
+  bool publishLightTriangles(const std::vector<SceneInstance>& instances);
   bool buildMesh(const db::Database& db, const mi::Element& object, Mesh& mesh);
   bool publishTables(const std::vector<SceneInstance>& instances, const std::vector<SceneLight>& lights);
   const SceneTables& tables() const {
@@ -159,6 +170,8 @@ class RenderScene {
   std::map<db::Tag, Mesh*> meshes_;          // in the arena, by object
   std::map<db::Tag, RTCScene> bvhs_;         // this process's BVH of each mesh
   std::vector<SceneInstance> instances_;     // while compiling
+  std::vector<std::pair<size_t, std::string>> objectLightNames_;  // light, its object instance's name
+  std::vector<std::pair<size_t, size_t>> objectLights_;             // light, its instance (index)
   std::vector<SceneLight> lights_;           // while compiling
   std::vector<unsigned> lightInstances_;
   std::vector<LightList> lightLists_;

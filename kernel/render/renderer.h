@@ -152,6 +152,7 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   void startState(miState& state, int kind, const Ray& ray) const;
   // Whether `face front|back` hides a hit with this world-space geometric normal from a ray along `direction`.
   bool culls(const SceneInstance& instance, const Vec3& normal, const Vec3& direction) const;
+  Vec3 objectLightPoint(const SceneLight& light, float su, float sv) const;
   Vec3 areaSample(const SceneLight& light, int index, const miState* surface) const;
   // Binds every material and light shader the scene uses, before threads start.
   void bindShaders(const db::Database& db);

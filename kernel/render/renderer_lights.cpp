@@ -58,9 +58,31 @@ Vec3 Renderer::areaSample(const SceneLight& l, int index, const miState* surface
       float x = l.radius * std::cos(phi), y = l.radius * std::sin(phi);
       return Vec3{o.x + t * axis.x + x * a.x + y * b.x, o.y + t * axis.y + x * a.y + y * b.y, o.z + t * axis.z + x * a.z + y * b.z};
     }
+    case AreaShape::Object: return objectLightPoint(l, su, sv);
     case AreaShape::None: break;
   }
   return o;
+}
+
+// A point on an object light's triangles, uniform by area: `su` picks the triangle by the
+// running area (what is left of it places the point across the triangle), `sv` along it.
+Vec3 Renderer::objectLightPoint(const SceneLight& l, float su, float sv) const {
+  const ArenaArray<float>& triangles = scene_->lightTriangles();
+  const size_t first = size_t(l.firstTriangle), count = size_t(l.triangleCount);
+  if (count == 0 || (first + count) * kLightTriangleFloats > triangles.size()) return l.origin;
+  const float* base = &triangles[first * kLightTriangleFloats];
+  const float total = base[(count - 1) * kLightTriangleFloats + 9], target = su * total;
+  size_t lo = 0, hi = count - 1;  // the first triangle whose running area passes the target
+  while (lo < hi) {
+    const size_t mid = (lo + hi) / 2;
+    if (base[mid * kLightTriangleFloats + 9] > target) hi = mid;
+    else lo = mid + 1;
+  }
+  const float* t = base + lo * kLightTriangleFloats;
+  const float before = lo ? t[9 - kLightTriangleFloats] : 0.0f, area = t[9] - before;
+  const float across = area > 0 ? std::clamp((target - before) / area, 0.0f, 1.0f) : 0.5f;
+  const float r = std::sqrt(across), b1 = r * (1 - sv), b2 = r * sv, b0 = 1 - r;
+  return Vec3{b0 * t[0] + b1 * t[3] + b2 * t[6], b0 * t[1] + b1 * t[4] + b2 * t[7], b0 * t[2] + b1 * t[5] + b2 * t[8]};
 }
 
 bool Renderer::sampleLight(void* resultOut, void* directionOut, float* dotNl, void* stateIn, unsigned lightInstance,
@@ -151,7 +173,11 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
   ray.dir_y = toLight.y;
   ray.dir_z = toLight.z;
   ray.tnear = 0;
-  ray.tfar = ls->dist > 0 ? static_cast<float>(ls->dist) * (1 - 1e-5f) - eps : 1e30f;
+  // A sample of an object light lies on the light's own triangles: the ray ends a little
+  // further before it than before a light that has no geometry.
+  const SceneLight* sampled = scene_->light(ls->light_instance);
+  const float shortBy = sampled && sampled->area == AreaShape::Object ? 1e-3f : 1e-5f;
+  ray.tfar = ls->dist > 0 ? static_cast<float>(ls->dist) * (1 - shortBy) - eps : 1e30f;
   if (ray.tfar <= 0) return true;  // the light is closer than the offset: nothing fits between
   ray.mask = mask;
   // `shadow segments`: the surface's volume filters each stretch of the shadow ray.

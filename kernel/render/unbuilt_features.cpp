@@ -11,7 +11,7 @@ namespace {
 
 enum class Feature {
   FinalGather, GlobalIllumination, Caustics, IrradianceParticles, MotionBlur, Displacement, Contours, LightMaps, ShadowMaps,
-  ObjectLights, VisibleLights, FreeForm, Subdivision, Hair, ObjectFiles, FrameBuffers, Passes, Fields, Diagnostics, StateShaders, Inheritance, AutoVolume, LookAt, Count
+  UserLights, VisibleLights, FreeForm, Subdivision, Hair, ObjectFiles, FrameBuffers, Passes, Fields, Diagnostics, StateShaders, Inheritance, AutoVolume, LookAt, Count
 };
 
 struct FeatureText {
@@ -28,7 +28,7 @@ constexpr std::array<FeatureText, size_t(Feature::Count)> kTexts = {{
     {"contour rendering", "no contours are drawn"},
     {"light maps", "the light-map shaders do not run"},
     {"shadow maps", "these lights cast ray-traced shadows instead"},
-    {"object and user area lights", "these lights shine from their origin, as point lights"},
+    {"user area lights", "these lights shine from their origin, as point lights"},
     {"visible area lights", "their shapes are not seen by eye rays"},
     {"free-form surfaces", "they are not rendered"},
     {"subdivision surfaces", "they are not rendered"},
@@ -155,8 +155,7 @@ void checkObject(const mi::Element& object, Findings& found, Findings& moving) {
 void checkLight(const mi::Element& light, bool shadowMaps, Findings& found) {
   if (const mi::Statement* map = find(light, "shadowmap"); shadowMaps && switchedOn(map))
     found.add(Feature::ShadowMaps, light, map->location);
-  for (const char* shape : {"object", "user"})
-    if (const mi::Statement* s = find(light, shape)) found.add(Feature::ObjectLights, light, s->location);
+  if (const mi::Statement* s = find(light, "user")) found.add(Feature::UserLights, light, s->location);
   const mi::Statement* visible = find(light, "visible");
   if (switchedOn(visible))
     for (const char* shape : {"rectangle", "disc", "sphere", "cylinder", "object", "user"})

@@ -1,6 +1,6 @@
 // What a render's scene asks for that sandray does not render yet (docs/status.md, "not
 // yet"): final gathering, global illumination, caustics, motion blur, displacement,
-// contours, light maps, shadow maps, object and user area lights, visible area lights, free-form and subdivision
+// contours, light maps, shadow maps, user area lights, visible area lights, free-form and subdivision
 // surfaces, hair, objects read from files, user frame buffers, render passes
 // and field rendering. The render goes on without them; each is named in a warning, so that
 // an image that lacks it does not come as a surprise.
