@@ -1034,9 +1034,9 @@ std::vector<float> renderUnderAreaLight(const std::string& extra, const std::str
   return session.renderer.image().pixels;
 }
 
-TEST(Renderer, RectangleAreaLightMatchesLambertsPolygonFormula) {
-  uint64_t lightSamples = 0;
-  std::vector<float> im = renderUnderAreaLight("", "", &lightSamples);
+// The largest relative error of an 8 x 8 image over [-2, 2]^2 of the plane z = 0 against
+// Lambert's formula for the light of the square [-1, 1]^2 at z = 2 (radiance 1).
+double worstErrorUnderTheSquareLight(const std::vector<float>& im) {
   double worst = 0;
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 8; ++x) {
@@ -1044,6 +1044,13 @@ TEST(Renderer, RectangleAreaLightMatchesLambertsPolygonFormula) {
       double expected = polygonIrradiance({{-1, -1, 2}, {1, -1, 2}, {1, 1, 2}, {-1, 1, 2}}, px, py);
       worst = std::max(worst, std::fabs(im[(size_t(y) * 8 + x) * 4] - expected) / expected);
     }
+  return worst;
+}
+
+TEST(Renderer, RectangleAreaLightMatchesLambertsPolygonFormula) {
+  uint64_t lightSamples = 0;
+  std::vector<float> im = renderUnderAreaLight("", "", &lightSamples);
+  const double worst = worstErrorUnderTheSquareLight(im);
   EXPECT_LT(worst, 0.01);  // 1024 stratified samples per point
   EXPECT_EQ(lightSamples, 64u * 1024u);
 }
@@ -1072,13 +1079,7 @@ TEST(Renderer, ObjectAreaLightMatchesLambertsPolygonFormula) {
   for (const std::string& w : session.run.warnings()) warned += w + "\n";
   EXPECT_TRUE(session.run.warnings().size() <= 1u) << warned;  // at most "no output"
   const std::vector<float>& im = session.renderer.image().pixels;
-  double worst = 0;
-  for (int y = 0; y < 8; ++y)
-    for (int x = 0; x < 8; ++x) {
-      double px = (x + 0.5 - 4) * 0.5, py = (y + 0.5 - 4) * 0.5;
-      double expected = polygonIrradiance({{-1, -1, 2}, {1, -1, 2}, {1, 1, 2}, {-1, 1, 2}}, px, py);
-      worst = std::max(worst, std::fabs(im[(size_t(y) * 8 + x) * 4] - expected) / expected);
-    }
+  const double worst = worstErrorUnderTheSquareLight(im);
   EXPECT_LT(worst, 0.02);  // 1024 samples per point, stratified over the running area
   EXPECT_EQ(session.renderer.statistics().lightSamples, 64u * 1024u);
 }
