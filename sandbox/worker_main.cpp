@@ -212,14 +212,9 @@ bool runOutputShaderOf(WorkerChannel& channel, char* area, size_t capacity, Sess
   OutputImageServices services(miImg_image{pixelsAt, width, height, 4},
                                channel.outputDepth ? miImg_image{pixelsAt + 4 * pixels, width, height, 1} : miImg_image{});
   session.shaders().setRenderServices(&services);
-  miState state{};
-  state.type = miRAY_OUTPUT;
-  state.options = static_cast<miOptions*>(session.shaders().views().options(options->tag));
-  state.camera = static_cast<miCamera*>(session.shaders().views().camera(instance->tag));
-  state.camera_inst = instance->tag;
-  miColor unused{0, 0, 0, 0};
-  if (!session.shaders().run(list, &unused, &state))
-    session.messages().warning(Module::Sandbox, output->location, "an output shader returned failure");
+  render::callOutputShader(session.shaders(), list, static_cast<miOptions*>(session.shaders().views().options(options->tag)),
+                           static_cast<miCamera*>(session.shaders().views().camera(instance->tag)), instance->tag,
+                           output->location, session.messages());
   session.shaders().setRenderServices(nullptr);
   return true;
 }

@@ -344,11 +344,11 @@ bool WorkerPool::runOutputShader(const db::Database& db, const std::string& came
     recordFailure(failure);
     return false;
   }
-  // The worker is still alive (until stop) and may write on: take a copy first, then check it.
-  std::memcpy(seed.data(), worker.resultArea(), seed.size() * sizeof(float));
+  // Read once the worker has ended: nothing writes into its block any more.
   worker.stop(messages);
-  const uint64_t replaced = copyCheckedBand(seed.data(), image.width, image.height, image.pixels.data(),
-                                            depth ? depth->pixels.data() : nullptr, size_t(image.width));
+  const uint64_t replaced = copyCheckedBand(reinterpret_cast<const float*>(worker.resultArea()), image.width,
+                                            image.height, image.pixels.data(), depth ? depth->pixels.data() : nullptr,
+                                            size_t(image.width));
   if (replaced)
     messages.warning(Module::Sandbox, at,
                      std::to_string(replaced) + " values the output shader left were not finite and were replaced");

@@ -113,6 +113,15 @@ uint32_t TriangleList::labelOf(uint32_t triangle) const {
   return label;
 }
 
+bool switchesOn(const Value& v) {
+  switch (v.kind) {
+    case Value::Kind::Boolean: return v.boolean;
+    case Value::Kind::Integer:
+    case Value::Kind::Float: return v.number != 0;
+    default: return v.text != "off";
+  }
+}
+
 const Statement* lastStatement(const Element& e, const char* keyword) {
   const Statement* found = nullptr;
   for (const Statement& s : e.statements)

@@ -196,6 +196,9 @@ struct Element {
 Element cloneElement(const Element& e);
 // The last statement of `e` with this keyword (a later one overrides an earlier one), or null.
 const Statement* lastStatement(const Element& e, const char* keyword);
+// Whether a statement's value switches something on: `on`/`true`, a number other than 0, a
+// word other than `off`.
+bool switchesOn(const Value& v);
 
 // ----- declarations -----
 

@@ -1,13 +1,9 @@
 #include "render/frame_buffers.h"
 
+#include "render/image_writer.h"
+
 namespace sandray::render {
 namespace {
-
-bool on(const mi::Value& v) {
-  if (v.kind == mi::Value::Kind::Boolean) return v.boolean;
-  if (v.isNumber()) return v.number != 0;
-  return v.text == "on" || v.text == "true";
-}
 
 // One `framebuffer "name" attribute value ...` statement onto its buffer.
 void apply(const mi::Statement& s, FrameBuffer& fb) {
@@ -15,18 +11,17 @@ void apply(const mi::Statement& s, FrameBuffer& fb) {
     const std::string& attribute = s.args[k].text;
     const mi::Value& value = s.args[k + 1];
     if (attribute == "datatype") {
-      fb.dataType = value.text;
-      if (!fb.dataType.empty() && (fb.dataType[0] == '+' || fb.dataType[0] == '-')) fb.dataType.erase(0, 1);
+      fb.dataType = withoutInterpolation(value.text);
     } else if (attribute == "filename") {
       fb.fileName = value.text;
     } else if (attribute == "filetype") {
       fb.fileType = value.text;
     } else if (attribute == "primary") {
-      fb.primary = on(value);
+      fb.primary = mi::switchesOn(value);
     } else if (attribute == "user") {
-      fb.user = on(value);
+      fb.user = mi::switchesOn(value);
     } else if (attribute == "premultiplied") {
-      fb.premultiplied = on(value);
+      fb.premultiplied = mi::switchesOn(value);
     }
   }
 }

@@ -30,6 +30,13 @@ struct OutputSettings {
   bool desaturate = false;        // options `desaturate`: over-bright colours go towards white, not clipped per channel
 };
 
+// A data type as written in an output or framebuffer statement, without its interpolation
+// prefix ("+rgba" and "-rgba" are "rgba").
+inline std::string withoutInterpolation(std::string type) {
+  if (!type.empty() && (type[0] == '+' || type[0] == '-')) type.erase(0, 1);
+  return type;
+}
+
 // Returns false with `error` set; nothing is left at `path` on failure.
 bool writeImage(const ImageBuffer& image, const OutputSettings& settings, std::string& error);
 

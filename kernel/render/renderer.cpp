@@ -349,6 +349,7 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
   const db::StoredElement* cameraElement = db.find(cameraInstance.element.item);
   RenderedScene rendered;
   rendered.options = &options.element;
+  rendered.settings = options_;
   rendered.camera = cameraElement ? &cameraElement->element : nullptr;
   rendered.scene = scene_.get();
   for (const auto& [tag, material] : materials_) rendered.materials.push_back(tag);

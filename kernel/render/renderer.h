@@ -43,6 +43,12 @@ struct ShadingFootprint {
 
 struct ServicesRegistration;
 
+// Calls an output shader's bound list as mental ray does (a miRAY_OUTPUT state with the options
+// and the camera) and warns at `at` when it returns failure; the renderer and a sandbox worker
+// both call it. The frame buffers are whatever mi_output_image_open gives the shader.
+void callOutputShader(plugins::ShaderHost& shaders, const plugins::BoundList& list, miOptions* options,
+                      miCamera* camera, db::Tag cameraInstance, const SourceLocation& at, Messages& messages);
+
 // One of the camera's `output` statements, in the order they run: a file to write, or an
 // output shader to run on the frame buffers (renderer_outputs.cpp).
 struct RenderOutput {

@@ -24,6 +24,9 @@ void basisAround(const Vec3& n, Vec3& a, Vec3& b) {
   b = cross(n, a);
 }
 
+// The light whose sample's shader runs on this thread (its shadow ray needs to know), or null.
+thread_local const SceneLight* tSampledLight = nullptr;
+
 }  // namespace
 
 // Sample `index` of an area light: stratified over the u x v grid of the shape, jittered by
@@ -132,7 +135,10 @@ bool Renderer::sampleLight(void* resultOut, void* directionOut, float* dotNl, vo
   // sample: the loop goes on while samples remain, and the shader divides by all of them.
   // A light shader that returns 2 takes no more samples after this one.
   ++tCounters.shaderCalls;
+  const SceneLight* outer = tSampledLight;
+  tSampledLight = light;  // for the shadow ray its shader may trace
   const int answer = shaders_.runValue(bound->second, result, &ls);
+  tSampledLight = outer;
   if (answer == 2) tFinishedLoop = samples;  // the shader divides by the samples it took
   if (answer == 0) {
     *result = miColor{0, 0, 0, 0};
@@ -175,8 +181,7 @@ bool Renderer::traceShadow(void* resultOut, void* stateIn) {
   ray.tnear = 0;
   // A sample of an object light lies on the light's own triangles: the ray ends a little
   // further before it than before a light that has no geometry.
-  const SceneLight* sampled = scene_->light(ls->light_instance);
-  const float shortBy = sampled && sampled->area == AreaShape::Object ? 1e-3f : 1e-5f;
+  const float shortBy = tSampledLight && tSampledLight->area == AreaShape::Object ? 1e-3f : 1e-5f;
   ray.tfar = ls->dist > 0 ? static_cast<float>(ls->dist) * (1 - shortBy) - eps : 1e30f;
   if (ray.tfar <= 0) return true;  // the light is closer than the offset: nothing fits between
   ray.mask = mask;

@@ -3,6 +3,7 @@
 // them in place (mi_output_image_open, mi_img_*), so "file, shader, file" writes the image
 // before and after the shader.
 #include <algorithm>
+#include <optional>
 
 #include "render/frame_buffers.h"
 #include "render/renderer.h"
@@ -19,8 +20,7 @@ std::vector<std::string> dataTypes(const mi::Statement& s) {
     for (size_t from = 0; from <= v.text.size();) {
       size_t comma = v.text.find(',', from);
       if (comma == std::string::npos) comma = v.text.size();
-      std::string type = v.text.substr(from, comma - from);
-      if (!type.empty() && (type[0] == '+' || type[0] == '-')) type.erase(0, 1);
+      std::string type = withoutInterpolation(v.text.substr(from, comma - from));
       if (!type.empty()) types.push_back(type);
       from = comma + 1;
     }
@@ -50,8 +50,7 @@ std::vector<RenderOutput> Renderer::outputsOf(const mi::Element& camera) const {
     return settings;
   };
   std::vector<RenderOutput> out;
-  bool anyFile = false;
-  OutputSettings firstFile;
+  std::optional<OutputSettings> firstFile;  // for -o: the scene's first file's settings
   int index = 0;
   for (const mi::Statement& s : camera.statements) {
     if (s.keyword != "output") continue;
@@ -67,14 +66,11 @@ std::vector<RenderOutput> Renderer::outputsOf(const mi::Element& camera) const {
     for (const mi::Value& v : s.args)
       if (v.kind == mi::Value::Kind::String) strings.push_back(v.text);
     if (strings.size() < 2) continue;
-    o.settings.dataType = strings[0];
-    if (!o.settings.dataType.empty() && (o.settings.dataType[0] == '+' || o.settings.dataType[0] == '-'))
-      o.settings.dataType.erase(0, 1);
+    o.settings.dataType = withoutInterpolation(strings[0]);
     o.settings.path = strings.back();
     if (strings.size() >= 3) o.settings.fileType = strings[1];
     o.settings = withOptions(o.settings);
-    if (!anyFile) firstFile = o.settings;
-    anyFile = true;
+    if (!firstFile) firstFile = o.settings;
     out.push_back(o);
   }
   // The frame buffers sandray renders, after the output statements (mental ray writes them
@@ -87,17 +83,15 @@ std::vector<RenderOutput> Renderer::outputsOf(const mi::Element& camera) const {
     o.settings.dataType = fb.isDepth() ? "z" : fb.dataType;
     o.settings.path = fb.fileName;
     o.settings.fileType = fb.fileType;
-    o.settings.premultiply = fb.premultiplied && (!options_ || !options_->nopremult);
-    if (!anyFile) firstFile = o.settings;
-    anyFile = true;
+    o.settings.premultiply = o.settings.premultiply && fb.premultiplied;
+    if (!firstFile) firstFile = o.settings;
     out.push_back(o);
   }
   if (!overrides_.outputPath.empty()) {
     // The command line's file instead of the scene's, after the output shaders.
     out.erase(std::remove_if(out.begin(), out.end(), [](const RenderOutput& o) { return !o.shader; }), out.end());
     RenderOutput o;
-    o.settings = firstFile;
-    if (!anyFile) o.settings.dataType = "rgba";
+    o.settings = firstFile.value_or(OutputSettings{});
     o.settings.path = overrides_.outputPath;
     o.settings.fileType = overrides_.outputType;
     out.push_back(o);
@@ -145,18 +139,22 @@ bool Renderer::runOutputShader(const RenderOutput& o, const db::StoredElement& c
                        "written without it");
     return true;
   }
+  ++stats_.shaderCalls;
+  callOutputShader(shaders_, list, const_cast<miOptions*>(options_), camera_, cameraInstance_,
+                   output.location.known() ? output.location : at, messages);
+  return true;
+}
+
+void callOutputShader(plugins::ShaderHost& shaders, const plugins::BoundList& list, miOptions* options,
+                      miCamera* camera, db::Tag cameraInstance, const SourceLocation& at, Messages& messages) {
   miState state{};
   state.type = miRAY_OUTPUT;
-  state.options = const_cast<miOptions*>(options_);
-  state.camera = const_cast<miCamera*>(camera_);
-  state.camera_inst = cameraInstance_;
-  state.thread = 0;
+  state.options = options;
+  state.camera = camera;
+  state.camera_inst = cameraInstance;
   miColor unused{0, 0, 0, 0};
-  ++stats_.shaderCalls;
   // What an output shader returns says only whether it worked; mental ray goes on either way.
-  if (!shaders_.run(list, &unused, &state))
-    messages.warning(Module::Render, output.location.known() ? output.location : at, "an output shader returned failure");
-  return true;
+  if (!shaders.run(list, &unused, &state)) messages.warning(Module::Render, at, "an output shader returned failure");
 }
 
 miImg_image* Renderer::outputImage(unsigned index) {

@@ -48,19 +48,7 @@ const mi::Statement* find(const mi::Element& e, const char* keyword) { return mi
 
 // A statement that switches something on: no argument, `on`, a mode other than `off`, or a
 // number other than 0.
-bool switchedOn(const mi::Statement* s) {
-  if (!s) return false;
-  if (s->args.empty()) return true;
-  const mi::Value& v = s->args[0];
-  switch (v.kind) {
-    case mi::Value::Kind::Boolean: return v.boolean;
-    case mi::Value::Kind::Integer: return v.integer != 0;
-    case mi::Value::Kind::Float: return v.number != 0;
-    case mi::Value::Kind::Symbol:
-    case mi::Value::Kind::String: return v.text != "off";
-    default: return true;
-  }
-}
+bool switchedOn(const mi::Statement* s) { return s && (s->args.empty() || mi::switchesOn(s->args[0])); }
 bool switchedOff(const mi::Statement* s) { return s && !switchedOn(s); }
 // The classic statement or the string option of the same name, whichever is last.
 const mi::Statement* option(const mi::Element& options, const std::string& name) {
@@ -79,20 +67,16 @@ class Findings {
       seen.at = at.known() ? at : by.location;
     }
   }
-  bool has(Feature f) const { return seen_[size_t(f)].count > 0; }
   void drop(Feature f) { seen_[size_t(f)] = Seen{}; }
 
-  int report(Messages& messages) const {
-    int warnings = 0;
+  void report(Messages& messages) const {
     for (size_t f = 0; f < seen_.size(); ++f) {
       const Seen& seen = seen_[f];
       if (!seen.count) continue;
       std::string text = std::string("render: ") + kTexts[f].what + ": not built yet, " + kTexts[f].instead + " (" + seen.by;
       if (seen.count > 1) text += " and " + std::to_string(seen.count - 1) + " more";
       messages.warning(Module::Render, seen.at, text + ")");
-      ++warnings;
     }
-    return warnings;
   }
 
  private:
@@ -172,17 +156,9 @@ void checkMaterial(const mi::Element& material, Findings& found) {
     if (const mi::Statement* s = find(material, slot); s && !s->shaders.empty()) found.add(feature, material, s->location);
 }
 
-bool shutterOpens(const mi::Element& options) {
-  const mi::Statement* shutter = find(options, "shutter");
-  if (!shutter || shutter->args.empty() || switchedOff(option(options, "motion"))) return false;
-  const double open = shutter->args.size() > 1 ? shutter->args[0].number : 0;
-  const double close = shutter->args.back().number;
-  return close > open;
-}
-
 }  // namespace
 
-int reportUnbuiltFeatures(const db::Database& db, const RenderedScene& rendered, Messages& messages) {
+void reportUnbuiltFeatures(const db::Database& db, const RenderedScene& rendered, Messages& messages) {
   Findings found, moving;
   const mi::Element* options = rendered.options;
   if (options) checkOptions(*options, found);
@@ -197,7 +173,8 @@ int reportUnbuiltFeatures(const db::Database& db, const RenderedScene& rendered,
       if (!objects.insert(si.object).second) continue;
       if (const db::StoredElement* object = db.get(si.object)) checkObject(object->element, found, moving);
     }
-    const bool shadowMaps = !options || !(switchedOff(find(*options, "shadowmap")) || switchedOff(find(*options, "shadow")));
+    const bool shadowMaps = !(options && switchedOff(find(*options, "shadowmap"))) &&
+                            !(rendered.settings && rendered.settings->shadow == 0);
     std::set<db::Tag> lights;
     for (const SceneLight& l : rendered.scene->lights())
       if (const db::StoredElement* light = db.get(l.light); light && lights.insert(l.light).second)
@@ -206,11 +183,13 @@ int reportUnbuiltFeatures(const db::Database& db, const RenderedScene& rendered,
   for (db::Tag tag : rendered.materials)
     if (const db::StoredElement* material = db.get(tag)) checkMaterial(material->element, found);
   // What the options switch off is not asked for, whatever the materials say.
-  if (options && switchedOff(find(*options, "displace"))) found.drop(Feature::Displacement);
+  if (rendered.settings && rendered.settings->no_displace) found.drop(Feature::Displacement);
   if (options && switchedOff(find(*options, "lightmap"))) found.drop(Feature::LightMaps);
-  int warnings = found.report(messages);
-  if (options && shutterOpens(*options)) warnings += moving.report(messages);
-  return warnings;
+  found.report(messages);
+  // The shutter opens (closes later than it opens) and `motion` is not off.
+  const miOptions* settings = rendered.settings;
+  if (settings && settings->shutter > settings->shutter_delay && !(options && switchedOff(option(*options, "motion"))))
+    moving.report(messages);
 }
 
 }  // namespace sandray::render

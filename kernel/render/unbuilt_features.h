@@ -11,6 +11,7 @@
 #include "base/messages.h"
 #include "db/database.h"
 #include "render/render_scene.h"
+#include "shader.h"
 
 namespace sandray::render {
 
@@ -19,13 +20,13 @@ namespace sandray::render {
 // but unused light with a shadow map costs no warning.
 struct RenderedScene {
   const mi::Element* options = nullptr;
+  const miOptions* settings = nullptr;  // what the options say, as shaders see them (shutter, switches)
   const mi::Element* camera = nullptr;
   const RenderScene* scene = nullptr;
   std::vector<db::Tag> materials;
 };
 
 // One warning per feature at the first element that asks for it, with how many others do.
-// Returns the number of warnings.
-int reportUnbuiltFeatures(const db::Database& db, const RenderedScene& rendered, Messages& messages);
+void reportUnbuiltFeatures(const db::Database& db, const RenderedScene& rendered, Messages& messages);
 
 }  // namespace sandray::render

@@ -24,6 +24,18 @@ bool holds(const miImg_image* img, int channels, const char* function) {
   return false;
 }
 
+// The value of pixel (x, y) of a one-value-a-pixel buffer.
+void putValue(miImg_image* img, float value, int x, int y, const char* function) {
+  if (!holds(img, 1, function)) return;
+  if (float* p = at(img, x, y)) *p = value;
+}
+void getValue(const miImg_image* img, float* value, int x, int y, const char* function) {
+  if (!value) return;
+  *value = 0;
+  if (!holds(img, 1, function)) return;
+  if (const float* p = at(img, x, y)) *value = *p;
+}
+
 }  // namespace
 
 extern "C" {
@@ -60,29 +72,10 @@ void mi_img_get_color(const miImg_image* img, miColor* c, int x, int y) {
   if (const float* p = at(img, x, y)) *c = miColor{p[0], p[1], p[2], p[3]};
 }
 
-void mi_img_put_depth(miImg_image* img, float d, int x, int y) {
-  if (!holds(img, 1, "mi_img_put_depth")) return;
-  if (float* p = at(img, x, y)) *p = d;
-}
-
-void mi_img_get_depth(const miImg_image* img, float* d, int x, int y) {
-  if (!d) return;
-  *d = 0;
-  if (!holds(img, 1, "mi_img_get_depth")) return;
-  if (const float* p = at(img, x, y)) *d = *p;
-}
-
-// Scalar images are one value a pixel, as the depth buffer is.
-void mi_img_put_scalar(miImg_image* img, float s, int x, int y) {
-  if (!holds(img, 1, "mi_img_put_scalar")) return;
-  if (float* p = at(img, x, y)) *p = s;
-}
-
-void mi_img_get_scalar(const miImg_image* img, float* s, int x, int y) {
-  if (!s) return;
-  *s = 0;
-  if (!holds(img, 1, "mi_img_get_scalar")) return;
-  if (const float* p = at(img, x, y)) *s = *p;
-}
+// Depth and scalar images are one value a pixel.
+void mi_img_put_depth(miImg_image* img, float d, int x, int y) { putValue(img, d, x, y, "mi_img_put_depth"); }
+void mi_img_get_depth(const miImg_image* img, float* d, int x, int y) { getValue(img, d, x, y, "mi_img_get_depth"); }
+void mi_img_put_scalar(miImg_image* img, float s, int x, int y) { putValue(img, s, x, y, "mi_img_put_scalar"); }
+void mi_img_get_scalar(const miImg_image* img, float* s, int x, int y) { getValue(img, s, x, y, "mi_img_get_scalar"); }
 
 }  // extern "C"
