@@ -396,10 +396,12 @@ int main(int argc, char** argv) {
   const db::StoredElement* opts = session.database().find(text(channel.options, sizeof channel.options));
   if (!camera || !opts || !renderer.prepareWorker(session.database(), *camera, *opts, session.messages()))
     return setupFailed(channel, "the scene snapshot does not name its camera instance and options");
-  channel.state.store(uint32_t(WorkerState::Ready), std::memory_order_release);
-  wakeAll(channel.state);
   // The shading threads, this one the first. The image's settings are the host's, read once:
-  // shader code that scribbles over the channel cannot change them under a band.
+  // shader code that scribbles over the channel cannot change them under a band. The others
+  // start before the worker says it is ready, so that they wait for their first band already
+  // asleep: a thread created as the render starts waits on its creator's core while the other
+  // core idles, until the scheduler moves it (measured: the first 10-14 ms of the benchmark
+  // scene's render phase ran on one core).
   const render::SamplingSettings sampling = channel.sampling;
   const bool wantDepth = channel.wantDepth != 0;
   std::mutex publishing;
@@ -407,6 +409,8 @@ int main(int argc, char** argv) {
   for (uint32_t thread = 1; thread < channel.shadingThreads; ++thread)
     threads.emplace_back(serveSlots, std::ref(channel), thread, std::cref(sampling), wantDepth, std::ref(renderer),
                          std::cref(session.shaders()), std::ref(publishing));
+  channel.state.store(uint32_t(WorkerState::Ready), std::memory_order_release);
+  wakeAll(channel.state);
   serveSlots(channel, 0, sampling, wantDepth, renderer, session.shaders(), publishing);
   gStopping = true;
   for (std::thread& t : threads) t.join();

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <new>
 #include <optional>
+#include <thread>
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -448,7 +449,12 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
     frame.at = at;
     for (const auto& [tag, file] : textureFiles_) frame.textureFiles[tag] = canonicalPath(file.path);
     auto startWorkers = std::chrono::steady_clock::now();
+    // The host of a sandboxed render builds no BVH, so TBB has not started its threads yet:
+    // they start while the worker does, not as the render phase begins (2 ms of TBB's own
+    // start-up and 1.5 ms more until its first thread runs, measured on the benchmark scene).
+    std::thread startingThreads([&arena] { arena.enqueue([] {}); });
     sandboxed = sandbox_->begin(frame, messages);
+    startingThreads.join();
     if (!sandboxed) return false;
     stats_.sandboxed = true;
     stats_.workerStartSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - startWorkers).count();
