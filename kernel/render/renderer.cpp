@@ -8,6 +8,7 @@
 #include <cstring>
 #include <new>
 #include <optional>
+#include <system_error>
 #include <thread>
 
 #include <sys/resource.h>
@@ -452,9 +453,14 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
     // The host of a sandboxed render builds no BVH, so TBB has not started its threads yet:
     // they start while the worker does, not as the render phase begins (2 ms of TBB's own
     // start-up and 1.5 ms more until its first thread runs, measured on the benchmark scene).
-    std::thread startingThreads([&arena] { arena.enqueue([] {}); });
+    std::optional<std::thread> startingThreads;
+    try {
+      startingThreads.emplace([&arena] { arena.enqueue([] {}); });
+    } catch (const std::system_error&) {
+      // No thread to spare: TBB starts its threads as the render begins instead.
+    }
     sandboxed = sandbox_->begin(frame, messages);
-    startingThreads.join();
+    if (startingThreads) startingThreads->join();
     if (!sandboxed) return false;
     stats_.sandboxed = true;
     stats_.workerStartSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - startWorkers).count();
