@@ -1,6 +1,7 @@
 #include "library_registry.h"
 
 #include "base/files.h"
+#include "crash_breadcrumb.h"
 #include "elf_exports.h"
 
 #include <dlfcn.h>
@@ -92,7 +93,16 @@ bool LibraryRegistry::link(const std::string& name, const SourceLocation& at) {
     return true;
   }
   dlerror();
-  library.handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  {
+    // A library's constructors are its code too: a crash or hang in them names the library.
+    const size_t slash = path.rfind('/');
+    const std::string& loading =
+        loadingNames_.emplace_back("the constructors of " + path.substr(slash == std::string::npos ? 0 : slash + 1));
+    const std::string& file = loadingNames_.emplace_back(path);
+    CrashBreadcrumb::announce(loading.c_str(), "", file.c_str());
+    CrashBreadcrumb constructors(loading.c_str(), file.c_str());
+    library.handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  }
   if (!library.handle) {
     const char* why = dlerror();
     messages_.error(Module::Plugins, at, "link \"" + name + "\": cannot load " + path + ": " + (why ? why : "unknown error"));

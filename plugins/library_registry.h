@@ -6,6 +6,7 @@
 // only in sandbox workers (sandbox/README.md). The .mi file cannot change a library's trust.
 #pragma once
 
+#include <deque>
 #include <string>
 #include <unordered_set>
 #include <vector>
@@ -83,6 +84,10 @@ class LibraryRegistry {
   Messages& messages_;
   LibrarySearchPaths paths_;
   std::vector<LinkedLibraryFile> libraries_;
+  // "the constructors of FILE", one per library loaded: the breadcrumb that names a library
+  // whose constructors crash or hang as it loads (its address is the breadcrumb's key, so it
+  // must not move).
+  std::deque<std::string> loadingNames_;
   mutable size_t lookups_ = 0;
 };
 

@@ -17,6 +17,8 @@ const char* outcomeName(Outcome o) {
 std::string WorkerFailure::describe() const {
   std::string text = outcomeName(outcome);
   if (!detail.empty()) text += " (" + detail + ")";
+  // A library's constructors, as it loaded: no shader, only the library.
+  if (shader.empty() && !library.empty()) return text + " in " + entryPoint + ", library " + library;
   if (shader.empty()) return text + " outside shader code";
   text += " in shader \"" + shader + "\"";
   if (!entryPoint.empty() && entryPoint != shader) text += " (entry point " + entryPoint + ")";

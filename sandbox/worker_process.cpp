@@ -231,6 +231,7 @@ bool WorkerProcess::awaitReady(std::chrono::milliseconds timeout, Messages& mess
     if (left <= std::chrono::nanoseconds(0)) {
       failure = bury(true, "not ready", messages);
       failure.outcome = Outcome::SetupError;
+      nameRunningCode(failure, 0);  // a library's constructors that never returned, say
       return false;
     }
     waitWhileEquals(c.state, state, std::min<std::chrono::nanoseconds>(left, std::chrono::milliseconds(20)));
@@ -396,9 +397,11 @@ WorkerFailure WorkerProcess::died(int status, Messages& messages) {
       failure.detail = "it corrupted its job channel";
     } else if (sig == SIGSYS) {
       failure.outcome = Outcome::Violation;
-      failure.detail = call >= 0 ? "system call " + systemCallName(call) + "(" +
-                                       std::to_string(channel_->violationArgument.load()) + ", ...) refused"
-                                 : "SIGSYS";
+      // An int argument arrives in the register's low half: openat's AT_FDCWD is -100, not 4294967196.
+      const int64_t argument = channel_->violationArgument.load();
+      const int64_t shown = uint64_t(argument) >> 32 == 0 ? int64_t(int32_t(uint32_t(argument))) : argument;
+      failure.detail =
+          call >= 0 ? "system call " + systemCallName(call) + "(" + std::to_string(shown) + ", ...) refused" : "SIGSYS";
     } else {
       failure.outcome = Outcome::Signaled;
       failure.detail = signalName(sig);

@@ -133,8 +133,9 @@ target_link_options(hostile_shaders PRIVATE -fno-sanitize=all)
 add_executable(sandray_sandbox_parts_tests sandbox_parts_test.cpp)
 target_link_libraries(sandray_sandbox_parts_tests PRIVATE sandray::sandbox sandray::session sandray::warnings GTest::gtest_main)
 sandray_exports_shader_api(sandray_sandbox_parts_tests)
-add_dependencies(sandray_sandbox_parts_tests test_shaders)
-target_compile_definitions(sandray_sandbox_parts_tests PRIVATE SANDRAY_TEST_SHADER_DIR="$<TARGET_FILE_DIR:test_shaders>")
+add_dependencies(sandray_sandbox_parts_tests test_shaders hostile_shaders sandray-worker)
+target_compile_definitions(sandray_sandbox_parts_tests PRIVATE SANDRAY_TEST_SHADER_DIR="$<TARGET_FILE_DIR:test_shaders>"
+  SANDRAY_HOSTILE_LIBRARY="$<TARGET_FILE:hostile_shaders>")
 gtest_discover_tests(sandray_sandbox_parts_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(sandray_sandbox_tests sandbox_test.cpp)

@@ -2,7 +2,7 @@
 // exported names without loading it (malformed files included), the scene snapshot a
 // worker reads (tags kept across deleted elements, object geometry left out), and the
 // futex words that wake a sleeping peer only when it sleeps, and the check of the values a
-// worker hands back.
+// worker hands back; and one worker started directly, to fail its start within a test's time.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,6 +17,8 @@
 #include "sandbox/band_values.h"
 #include "sandbox/futex_word.h"
 #include "sandbox/scene_snapshot.h"
+#include "sandbox/worker_pool.h"
+#include "sandbox/worker_process.h"
 #include "test_support.h"
 
 namespace sandray::test {
@@ -187,4 +189,28 @@ TEST(BandValues, OnlyFiniteValuesReachTheImage) {
   // Without depth, only colours are read and counted.
   std::vector<float> alone(size_t(4) * stride * rows);
   EXPECT_EQ(sandray::sandbox::copyCheckedBand(slot.data(), width, rows, alone.data(), nullptr, stride), 3u);
+}
+
+// A library whose constructors never return (a licence check waiting for a server, say) is
+// named when the worker's start runs out of time. Here with a deadline of 4 s (an ASan build's
+// worker reaches the library in well under that); a render's is a minute or more.
+TEST(WorkerStart, ALibraryThatHangsAsItLoadsIsNamed) {
+  using namespace sandray;
+  setenv("SANDRAY_HOSTILE_TARGET", "/nonexistent/start.hang", 1);
+  const std::string library = SANDRAY_HOSTILE_LIBRARY;
+  sandbox::WorkerLaunch launch;
+  launch.workerPath = sandbox::findWorkerExecutable();
+  launch.snapshot = "link \"" + library + "\"\n";
+  launch.readableFolders = "/lib\n/lib64\n/usr/lib\n/usr/lib64\n" + library.substr(0, library.rfind('/')) + "\n";
+  launch.callOnly = true;
+  launch.setupTimeout = std::chrono::milliseconds(4000);
+  CollectingSink sink;
+  Messages messages(sink);
+  sandbox::WorkerProcess worker;
+  sandbox::WorkerFailure failure;
+  EXPECT_FALSE(worker.start(launch, messages, failure));
+  unsetenv("SANDRAY_HOSTILE_TARGET");
+  EXPECT_EQ(failure.outcome, sandbox::Outcome::SetupError);
+  EXPECT_EQ(failure.library, library);
+  EXPECT_EQ(failure.describe(), "setup_error (not ready) in the constructors of hostile_shaders.so, library " + library);
 }

@@ -295,6 +295,11 @@ TEST(Sandbox, NoCodeOfASandboxedLibraryRunsInTheRenderer) {
   EXPECT_NE(sandboxed.log.find("the worker could not start: violation (system call openat("),
             std::string::npos)
       << sandboxed.log;
+  // The report names the library whose constructors broke it.
+  EXPECT_NE(sandboxed.log.find(" in the constructors of " + fs::path(SANDRAY_HOSTILE_LIBRARY).filename().string() +
+                               ", library "),
+            std::string::npos)
+      << sandboxed.log;
   RenderRun trusted = w.render(w.scene("h_clean"), mark.string(), {"-trust", SANDRAY_HOSTILE_LIBRARY});
   EXPECT_TRUE(fs::exists(mark)) << "a trusted library loads in the renderer (the test's own check)";
 }

@@ -40,7 +40,8 @@ static const char* target(void) {
 }
 
 /* Runs when the library is loaded: a sandboxed library must never be loaded by the renderer
- * itself, and in a worker the file cannot be created. */
+ * itself, and in a worker the file cannot be created. With a target ending in ".hang", it
+ * never returns (a licence check waiting for a server that never answers). */
 __attribute__((constructor)) static void on_load(void) {
   const char* t = getenv("SANDRAY_HOSTILE_TARGET");
   size_t n = t ? strlen(t) : 0;
@@ -48,6 +49,8 @@ __attribute__((constructor)) static void on_load(void) {
     int fd = open(t, O_CREAT | O_WRONLY, 0644);
     if (fd >= 0) close(fd);
   }
+  if (n > 5 && strcmp(t + n - 5, ".hang") == 0)
+    for (;;) sleep(1000);
 }
 
 #define HOSTILE(name) \
