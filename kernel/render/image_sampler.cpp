@@ -412,15 +412,22 @@ class AdaptiveSampler : private LatticeLayout {
     std::copy_n(lattice_.color(i0, j0 + s), kSampleValues, c01);
     std::copy_n(lattice_.color(i0 + s, j0 + s), kSampleValues, c11);
     const float step = 1.0f / float(s);  // exact: s is a power of two
+    // Bilinear, as a lerp along each row between the cell's edges: a fifth of the arithmetic of
+    // four weights a point (`samples 1 3` at 1536 x 1152: 1.170 s to 1.131 s, nothing split
+    // 0.736 s to 0.684 s, medians of 5 alternating).
     for (int j = j0; j <= j0 + s; ++j) {
       const float u = float(j - j0) * step;
+      float left[kSampleValues], slope[kSampleValues];
+      for (int k = 0; k < kSampleValues; ++k) {
+        left[k] = (1 - u) * c00[k] + u * c01[k];
+        slope[k] = (1 - u) * c10[k] + u * c11[k] - left[k];
+      }
       uint8_t* states = &lattice_.state(i0, j);
       float* c = lattice_.color(i0, j);
       for (int i = 0; i <= s; ++i, c += kSampleValues) {
         if (states[i] == kTraced || (states[i] != kEmpty && states[i] <= mark)) continue;
         const float t = float(i) * step;
-        const float w00 = (1 - t) * (1 - u), w10 = t * (1 - u), w01 = (1 - t) * u, w11 = t * u;
-        for (int k = 0; k < kSampleValues; ++k) c[k] = w00 * c00[k] + w10 * c10[k] + w01 * c01[k] + w11 * c11[k];
+        for (int k = 0; k < kSampleValues; ++k) c[k] = left[k] + t * slope[k];
         states[i] = mark;
       }
     }
