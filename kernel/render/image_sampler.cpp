@@ -412,7 +412,7 @@ class AdaptiveSampler : private LatticeLayout {
     std::copy_n(lattice_.color(i0, j0 + s), kSampleValues, c01);
     std::copy_n(lattice_.color(i0 + s, j0 + s), kSampleValues, c11);
     const float step = 1.0f / float(s);  // exact: s is a power of two
-    // Bilinear, as a lerp along each row between the cell's edges: a fifth of the arithmetic of
+    // Bilinear, as a lerp along each row between the cell's edges: a quarter of the arithmetic of
     // four weights a point (`samples 1 3` at 1536 x 1152: 1.170 s to 1.131 s, nothing split
     // 0.736 s to 0.684 s, medians of 5 alternating).
     for (int j = j0; j <= j0 + s; ++j) {
