@@ -35,9 +35,9 @@ const char* const kSystemFolders[] = {"/lib", "/lib64", "/usr/lib", "/usr/lib64"
 // shading thread.
 class PooledShading final : public render::SandboxedShading {
  public:
-  PooledShading(WorkerPool& pool, WorkerLaunch launch, int threads, int renderThreads, std::chrono::nanoseconds deadline,
-                Messages& messages)
-      : pool_(pool), launch_(std::move(launch)), deadline_(deadline), messages_(messages) {
+  PooledShading(WorkerPool& pool, WorkerLaunch launch, int threads, int renderThreads, int bandRows,
+                std::chrono::nanoseconds deadline, Messages& messages)
+      : pool_(pool), launch_(std::move(launch)), bandRows_(bandRows), deadline_(deadline), messages_(messages) {
     launch_.slots = uint32_t(std::clamp(renderThreads, 1, kMaxSlots));
     launch_.shadingThreads = uint32_t(std::clamp(threads, 1, int(launch_.slots)));
   }
@@ -52,7 +52,7 @@ class PooledShading final : public render::SandboxedShading {
     const render::SamplingSettings& sampling = launch_.sampling;
     const int width = sampling.x1 - sampling.x0, rows = sampling.y1 - sampling.y0;
     if (width <= 0 || rows <= 0) return;
-    const int height = bandHeight(sampling, launch_.shadingThreads);
+    const int height = bandHeight(sampling, launch_.shadingThreads, bandRows_);
     const int bands = (rows + height - 1) / height;
     // One band a task: a render thread waits for its band while the worker renders it.
     tbb::parallel_for(
@@ -132,10 +132,13 @@ class PooledShading final : public render::SandboxedShading {
   // bands of 4 rows 1.02x-1.05x in-process, 8 rows 1.03x-1.07x, 16 rows 1.07x-1.08x); when
   // cells are refined, tall enough that the cell rows a band samples again beside it
   // (sampleWindowRows) are a small part of it. And no band of fewer than kMinBandPixels
-  // pixels, whose hand-over would cost more than its rendering (a small image).
+  // pixels, whose hand-over would cost more than its rendering (a small image). A `task size`
+  // the scene or the command line gives is taken as it is (any band height gives the same
+  // image), as far as a slot holds it.
   static constexpr int kBandsPerShadingThread = 128, kMinBandPixels = 4096;
-  static int bandHeight(const render::SamplingSettings& s, uint32_t shadingThreads) {
+  static int bandHeight(const render::SamplingSettings& s, uint32_t shadingThreads, int asked) {
     const int width = s.x1 - s.x0, rows = s.y1 - s.y0;
+    if (asked > 0) return std::clamp(asked, 1, kMaxJobPixels / std::max(1, width));
     int height = std::max({1, rows / int(kBandsPerShadingThread * shadingThreads),
                            (kMinBandPixels + width - 1) / std::max(1, width)});
     const int minLevel = std::clamp(s.minLevel, render::kMinSampleLevel, render::kMaxSampleLevel);
@@ -183,6 +186,7 @@ class PooledShading final : public render::SandboxedShading {
 
   WorkerPool& pool_;
   WorkerLaunch launch_;
+  int bandRows_;  // the scene's or the command line's band height; 0: bandHeight's own
   std::chrono::nanoseconds deadline_;
   Messages& messages_;
   std::mutex lifecycle_;  // worker_ and everything below
@@ -241,7 +245,7 @@ std::unique_ptr<render::SandboxedShading> WorkerPool::begin(const render::Sandbo
   double jobSeconds = settings_.jobTimeoutSeconds > 0 ? settings_.jobTimeoutSeconds : 20 + 5 * millions;
   auto deadline = std::chrono::duration_cast<std::chrono::nanoseconds>(Seconds(jobSeconds));
   auto shading = std::make_unique<PooledShading>(*this, std::move(launch), std::max(1, frame.threads),
-                                                 std::max(1, frame.renderThreads), deadline, messages);
+                                                 std::max(1, frame.renderThreads), frame.bandRows, deadline, messages);
   shading->at_ = frame.at;
   messages.info(Module::Sandbox, frame.at,
                 "shading in a sandbox worker with " + std::to_string(std::max(1, frame.threads)) + " threads (" +

@@ -110,6 +110,22 @@ TEST(CommandLine, SandboxOptions) {
   EXPECT_FALSE(parse({"-sandbox_memory", "10"}, bad, problem));
 }
 
+TEST(CommandLine, TaskSize) {
+  CommandLine unset, rows, automatic;
+  std::string problem;
+  ASSERT_TRUE(parse({"x.mi"}, unset, problem)) << problem;
+  EXPECT_EQ(unset.taskSize, -1);  // the options' task size
+  ASSERT_TRUE(parse({"-task_size", "8", "x.mi"}, rows, problem)) << problem;
+  EXPECT_EQ(rows.taskSize, 8);
+  ASSERT_TRUE(parse({"-task_size", "0"}, automatic, problem)) << problem;
+  EXPECT_EQ(automatic.taskSize, 0);
+  for (const char* bad : {"-1", "70000", "many"}) {
+    CommandLine cl;
+    EXPECT_FALSE(parse({"-task_size", bad}, cl, problem)) << bad;
+    EXPECT_NE(problem.find("task_size"), std::string::npos) << problem;
+  }
+}
+
 TEST(CommandLine, UnknownOptionIsAnError) {
   CommandLine cl;
   std::string problem;

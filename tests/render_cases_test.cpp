@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -50,7 +51,9 @@ std::map<std::string, double> readTolerance(const fs::path& file) {
   return t;
 }
 
-std::vector<float> renderCase(const fs::path& scene, const std::string& output, int threads, bool sandboxed = false) {
+// `taskSize` as -task_size gives it (-1: the scene's); `eyeRays`, when not null, gets the render's count.
+std::vector<float> renderCase(const fs::path& scene, const std::string& output, int threads, bool sandboxed = false,
+                              int taskSize = -1, uint64_t* eyeRays = nullptr) {
   SessionOptions options;
   options.includePaths = {SANDRAY_TEST_SHADER_SOURCE, SANDRAY_BASE_SHADER_SOURCE};
   options.libraryPaths = {SANDRAY_TEST_SHADER_DIR, SANDRAY_BASE_SHADER_DIR};
@@ -64,6 +67,7 @@ std::vector<float> renderCase(const fs::path& scene, const std::string& output, 
   }
   render::RenderOverrides overrides;
   overrides.outputPath = output;
+  overrides.taskSize = taskSize;
   renderer.setOverrides(overrides);
   renderer.setThreads(threads);
   run.session->builder().setRenderHandler(&renderer);
@@ -71,6 +75,7 @@ std::vector<float> renderCase(const fs::path& scene, const std::string& output, 
   EXPECT_TRUE(run.errors().empty()) << run.errors().front();
   EXPECT_EQ(renderer.statistics().sandboxed, sandboxed);
   EXPECT_TRUE(workers.failures().empty());
+  if (eyeRays) *eyeRays = renderer.statistics().eyeRays;
   return renderer.image().pixels;
 }
 
@@ -107,6 +112,32 @@ INSTANTIATE_TEST_SUITE_P(Cases, RenderCase, ::testing::ValuesIn(renderCases()),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 TEST(RenderCases, ThereAreSome) { EXPECT_GE(renderCases().size(), 4u); }
+
+// `task size` (options) and -task_size set the rows of a sandboxed render's bands: the image
+// is the same at any height, and it shows in the samples, since a band of an adaptive render
+// samples the cells beside its edges again (samples -1 1 here: cells two pixels high).
+TEST(RenderCases, TaskSizeSetsTheSandboxsBandsAndNotTheImage) {
+  const fs::path dir = fs::path(SANDRAY_TEST_CASES) / "render_soft_shadow";
+  const std::string output = "/tmp/sandray_task_size_" + std::to_string(::getpid()) + ".exr";
+  uint64_t inProcess = 0, oneRow = 0, manyRows = 0, fromOptions = 0;
+  const std::vector<float> reference = renderCase(dir / "scene.mi", output, 2, false, 1, &inProcess);
+  EXPECT_TRUE(renderCase(dir / "scene.mi", output, 2, true, 1, &oneRow) == reference);
+  EXPECT_TRUE(renderCase(dir / "scene.mi", output, 2, true, 40, &manyRows) == reference);
+  // The scene's own `task size`, with the command line leaving it alone.
+  std::ifstream in(dir / "scene.mi");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t options = text.find("options \"opt\"");
+  ASSERT_NE(options, std::string::npos);
+  text.insert(text.find('\n', options) + 1, "    task size 1\n");
+  const fs::path variant = fs::path("/tmp") / ("sandray_task_size_" + std::to_string(::getpid()) + ".mi");
+  std::ofstream(variant) << text;
+  EXPECT_TRUE(renderCase(variant, output, 2, true, -1, &fromOptions) == reference);
+  EXPECT_GT(oneRow, manyRows) << "bands of one row sample the cells beside them again";
+  EXPECT_GT(manyRows, inProcess);
+  EXPECT_EQ(fromOptions, oneRow) << "the options' task size is the band height";
+  std::remove(variant.c_str());
+  std::remove(output.c_str());
+}
 
 }  // namespace
 }  // namespace sandray::test

@@ -55,9 +55,10 @@ set ylabel 'RMSE'
 plot dir.'/trace_depth.csv' using 2:3 title 'depth 1..8' lw 2, '' using 2:3:(sprintf('%d', $1)) with labels offset 1,0.8 notitle
 unset title
 
-# 5. Sandbox cost: the sandboxed over the in-process time as the job and the scene grow.
+# 5. Sandbox cost: the sandboxed over the in-process time as the image, the scene and the job grow.
 set output dir.'/sandbox.png'
-set multiplot layout 1,2 title 'Sandbox cost: -sandbox all over in-process (ratio; 1 = free)'
+set terminal pngcairo size 1200,420 font 'DejaVu Sans,10' noenhanced
+set multiplot layout 1,3 title 'Sandbox cost: -sandbox all over in-process (ratio; 1 = free)'
 unset logscale y
 set logscale x
 set key top right
@@ -68,7 +69,12 @@ plot dir.'/sandbox.csv' using 2:(keep(6, 'resolution')) title 'total wall time' 
 set xlabel 'triangles, 640 x 360'
 plot dir.'/sandbox.csv' using 3:(keep(6, 'triangles')) title 'total wall time' lw 2, \
      '' using 3:(keep(9, 'triangles')) title 'render phase' lw 2
+set xlabel 'rows of a band (-task_size), 1280 x 720'
+set xrange [0.7:200]
+plot dir.'/sandbox.csv' using 10:(keep(6, 'band rows')) title 'total wall time' lw 2, \
+     '' using 10:(keep(9, 'band rows')) title 'render phase' lw 2
 unset multiplot
+set xrange [*:*]
 
 # 6. Scaling: time against triangles, instances and what the scene does not use.
 set output dir.'/scaling.png'

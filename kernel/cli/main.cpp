@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
     }
     overrides.outputPath = cl.outputPath;
     overrides.outputType = cl.outputType;
+    overrides.taskSize = cl.taskSize;
     renderer.setOverrides(overrides);
     session.builder().setRenderHandler(&renderer);
     session.parseFiles(cl.files);
