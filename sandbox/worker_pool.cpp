@@ -35,9 +35,9 @@ const char* const kSystemFolders[] = {"/lib", "/lib64", "/usr/lib", "/usr/lib64"
 // shading thread.
 class PooledShading final : public render::SandboxedShading {
  public:
-  PooledShading(WorkerPool& pool, WorkerLaunch launch, int threads, int renderThreads, int bandRows,
+  PooledShading(WorkerPool& pool, WorkerLaunch launch, int threads, int renderThreads, int taskSize,
                 std::chrono::nanoseconds deadline, Messages& messages)
-      : pool_(pool), launch_(std::move(launch)), bandRows_(bandRows), deadline_(deadline), messages_(messages) {
+      : pool_(pool), launch_(std::move(launch)), taskSize_(taskSize), deadline_(deadline), messages_(messages) {
     launch_.slots = uint32_t(std::clamp(renderThreads, 1, kMaxSlots));
     launch_.shadingThreads = uint32_t(std::clamp(threads, 1, int(launch_.slots)));
   }
@@ -52,7 +52,7 @@ class PooledShading final : public render::SandboxedShading {
     const render::SamplingSettings& sampling = launch_.sampling;
     const int width = sampling.x1 - sampling.x0, rows = sampling.y1 - sampling.y0;
     if (width <= 0 || rows <= 0) return;
-    const int height = bandHeight(sampling, launch_.shadingThreads, bandRows_);
+    const int height = bandHeight(sampling, launch_.shadingThreads, taskSize_);
     const int bands = (rows + height - 1) / height;
     // One band a task: a render thread waits for its band while the worker renders it.
     tbb::parallel_for(
@@ -133,18 +133,23 @@ class PooledShading final : public render::SandboxedShading {
   // cells are refined, tall enough that the cell rows a band samples again beside it
   // (sampleWindowRows) are a small part of it. And no band of fewer than kMinBandPixels
   // pixels, whose hand-over would cost more than its rendering (a small image). A `task size`
-  // the scene or the command line gives is taken as it is (any band height gives the same
-  // image), as far as a slot holds it.
+  // n that the scene or the command line gives is mental ray's square task of n x n pixels:
+  // the band holds as many pixels, in whole rows (any band height gives the same image), as far
+  // as a slot holds it.
   static constexpr int kBandsPerShadingThread = 128, kMinBandPixels = 4096;
-  static int bandHeight(const render::SamplingSettings& s, uint32_t shadingThreads, int asked) {
+  static int bandHeight(const render::SamplingSettings& s, uint32_t shadingThreads, int taskSize) {
     const int width = s.x1 - s.x0, rows = s.y1 - s.y0;
-    if (asked > 0) return std::clamp(asked, 1, kMaxJobPixels / std::max(1, width));
+    const int most = kMaxJobPixels / std::max(1, width);
+    if (taskSize > 0) {
+      const int64_t pixels = int64_t(taskSize) * taskSize;
+      return int(std::clamp<int64_t>((pixels + width - 1) / std::max(1, width), 1, std::max(1, most)));
+    }
     int height = std::max({1, rows / int(kBandsPerShadingThread * shadingThreads),
                            (kMinBandPixels + width - 1) / std::max(1, width)});
     const int minLevel = std::clamp(s.minLevel, render::kMinSampleLevel, render::kMaxSampleLevel);
     if (minLevel != std::clamp(s.maxLevel, minLevel, render::kMaxSampleLevel) || minLevel < 0)
       height = std::max(height, 16 << std::max(0, -minLevel));
-    return std::clamp(height, 1, kMaxJobPixels / std::max(1, width));
+    return std::clamp(height, 1, std::max(1, most));
   }
 
   void renderBand(uint32_t slot, int first, int last, const WorkerProcess::RowsOut& out) {
@@ -186,7 +191,7 @@ class PooledShading final : public render::SandboxedShading {
 
   WorkerPool& pool_;
   WorkerLaunch launch_;
-  int bandRows_;  // the scene's or the command line's band height; 0: bandHeight's own
+  int taskSize_;  // the scene's or the command line's task size; 0: bandHeight's own choice
   std::chrono::nanoseconds deadline_;
   Messages& messages_;
   std::mutex lifecycle_;  // worker_ and everything below
@@ -245,7 +250,7 @@ std::unique_ptr<render::SandboxedShading> WorkerPool::begin(const render::Sandbo
   double jobSeconds = settings_.jobTimeoutSeconds > 0 ? settings_.jobTimeoutSeconds : 20 + 5 * millions;
   auto deadline = std::chrono::duration_cast<std::chrono::nanoseconds>(Seconds(jobSeconds));
   auto shading = std::make_unique<PooledShading>(*this, std::move(launch), std::max(1, frame.threads),
-                                                 std::max(1, frame.renderThreads), frame.bandRows, deadline, messages);
+                                                 std::max(1, frame.renderThreads), frame.taskSize, deadline, messages);
   shading->at_ = frame.at;
   messages.info(Module::Sandbox, frame.at,
                 "shading in a sandbox worker with " + std::to_string(std::max(1, frame.threads)) + " threads (" +

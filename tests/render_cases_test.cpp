@@ -113,9 +113,10 @@ INSTANTIATE_TEST_SUITE_P(Cases, RenderCase, ::testing::ValuesIn(renderCases()),
 
 TEST(RenderCases, ThereAreSome) { EXPECT_GE(renderCases().size(), 4u); }
 
-// `task size` (options) and -task_size set the rows of a sandboxed render's bands: the image
-// is the same at any height, and it shows in the samples, since a band of an adaptive render
-// samples the cells beside its edges again (samples -1 1 here: cells two pixels high).
+// `task size n` (options) and -task_size n make a sandboxed render's bands n x n pixels in
+// whole rows (160 wide here: 1 row for n = 1, 10 rows for n = 40): the image is the same at any
+// height, and the height shows in the samples, since a band of an adaptive render samples the
+// cells beside its edges again (samples -1 1 here: cells two pixels high).
 TEST(RenderCases, TaskSizeSetsTheSandboxsBandsAndNotTheImage) {
   const fs::path dir = fs::path(SANDRAY_TEST_CASES) / "render_soft_shadow";
   const std::string output = "/tmp/sandray_task_size_" + std::to_string(::getpid()) + ".exr";

@@ -69,7 +69,7 @@ plot dir.'/sandbox.csv' using 2:(keep(6, 'resolution')) title 'total wall time' 
 set xlabel 'triangles, 640 x 360'
 plot dir.'/sandbox.csv' using 3:(keep(6, 'triangles')) title 'total wall time' lw 2, \
      '' using 3:(keep(9, 'triangles')) title 'render phase' lw 2
-set xlabel 'rows of a band (-task_size), 1280 x 720'
+set xlabel 'rows of a band (-task_size n: n x n pixels), 1280 x 720'
 set xrange [0.7:200]
 plot dir.'/sandbox.csv' using 10:(keep(6, 'band rows')) title 'total wall time' lw 2, \
      '' using 10:(keep(9, 'band rows')) title 'render phase' lw 2

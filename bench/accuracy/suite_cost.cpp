@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -13,18 +14,18 @@ namespace sandray::accuracy {
 namespace {
 
 // In-process and sandboxed renders of one scene, alternating run by run; the sandboxed ones
-// in bands of `bandRows` rows (-task_size; 0: sandray's choice).
+// with -task_size `taskSize` (0: sandray's choice of bands).
 struct Pair {
   Measured inProcess, sandboxed;
 };
-Pair alternate(BenchContext& bench, const std::string& scene, const std::string& name, int bandRows) {
+Pair alternate(BenchContext& bench, const std::string& scene, const std::string& name, int taskSize) {
   std::vector<double> wall[2], render[2];
   Pair p;
   // At least five: the sandboxed runs vary most on a shared machine.
   for (int r = 0; r < std::max(5, bench.runs()); ++r)
     for (int s = 0; s < 2; ++s) {
       std::vector<std::string> args = {"-threads", "2", "-sandbox", s ? "all" : "off"};
-      if (s && bandRows > 0) args.insert(args.end(), {"-task_size", std::to_string(bandRows)});
+      if (s && taskSize > 0) args.insert(args.end(), {"-task_size", std::to_string(taskSize)});
       Measured m = bench.render(scene, name + (s ? "_sandboxed" : "_in_process"), args, 1);
       wall[s].push_back(m.wallSeconds);
       render[s].push_back(m.renderSeconds);
@@ -47,15 +48,17 @@ void sandboxCost(BenchContext& bench) {
   bench.summary("### Sandbox cost (bench_shaders' Lambert grid, two threads; in-process against `-sandbox all`, "
                 "alternating, median of at least 5 runs)\n");
   bench.summary("A worker's job is a band of rows, which it samples, shades and filters (by default 1/128 of a "
-                "thread's share of the rows, at least 4,096 pixels; `-task_size` sets it): the first four rows vary the "
-                "resolution at 100,352 triangles, the next four the triangles at 640 x 360, the rest the band's rows "
-                "at 1280 x 720 and 100,352 triangles.\n");
-  bench.summary("| pixels | triangles | band rows | in-process wall s | sandboxed wall s | wall ratio | in-process render s | "
-                "sandboxed render s | render ratio |\n| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
-  auto measure = [&](const std::string& axis, int cells, int width, int height, int bandRows) {
+                "thread's share of the rows, at least 4,096 pixels; `-task_size n` makes it n x n pixels in whole rows): "
+                "the first four rows vary the resolution at 100,352 triangles, the next four the triangles at 640 x 360, "
+                "the rest the task size at 1280 x 720 and 100,352 triangles.\n");
+  bench.summary("| pixels | triangles | task size (band rows) | in-process wall s | sandboxed wall s | wall ratio | "
+                "in-process render s | sandboxed render s | render ratio |\n"
+                "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+  auto measure = [&](const std::string& axis, int cells, int width, int height, int taskSize) {
     const std::string name = format("sandbox_%d_%dx%d", cells, width, height);
-    Pair p = alternate(bench, bench.writeScene(name, bench::lambertGridScene(cells, width, height)), name, bandRows);
-    const std::string rowsShown = bandRows > 0 ? std::to_string(bandRows) : "auto";
+    Pair p = alternate(bench, bench.writeScene(name, bench::lambertGridScene(cells, width, height)), name, taskSize);
+    const int bandRows = taskSize > 0 ? int((int64_t(taskSize) * taskSize + width - 1) / width) : 0;
+    const std::string rowsShown = taskSize > 0 ? format("%d (%d)", taskSize, bandRows) : "auto";
     const double wallRatio = p.sandboxed.wallSeconds / p.inProcess.wallSeconds;
     const double renderRatio = p.sandboxed.renderSeconds / p.inProcess.renderSeconds;
     rows.push_back(format("%s,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d", axis.c_str(), width * height,
@@ -67,7 +70,9 @@ void sandboxCost(BenchContext& bench) {
   };
   for (int width : {160, 320, 640, 1280}) measure("resolution", 224, width, width * 9 / 16, 0);
   for (int cells : {22, 71, 224, 707}) measure("triangles", cells, 640, 360, 0);
-  for (int bandRows : {1, 2, 4, 8, 16, 32, 64, 128}) measure("band rows", 224, 1280, 720, bandRows);
+  // Task sizes whose n x n pixels fill 1, 2, 4, ... 128 rows of 1280.
+  for (int bandRows : {1, 2, 4, 8, 16, 32, 64, 128})
+    measure("band rows", 224, 1280, 720, int(std::sqrt(double(bandRows) * 1280)));
   bench.writeCsv("sandbox", "axis,pixels,triangles,in_process_wall_s,sandboxed_wall_s,wall_ratio,in_process_render_s,"
                             "sandboxed_render_s,render_ratio,band_rows",
                  rows);

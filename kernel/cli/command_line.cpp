@@ -99,7 +99,7 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
       ("file_name", po::value<std::string>(&out.outputPath), "write the image here instead of the camera's outputs")
       ("o", po::value<std::string>(&out.outputPath), "same as -file_name")
       ("file_type", po::value<std::string>(&out.outputType), "the image file type for -file_name (exr, tif, png, ...)")
-      ("task_size", po::value<int>(&out.taskSize), "rows of each image band a sandbox worker renders (0: sandray's choice), over the options' task size")
+      ("task_size", po::value<int>(&out.taskSize), "pixels a side of a task: a sandbox worker renders bands of rows that hold as many pixels (0: sandray's choice), over the options' task size")
       ("threads", po::value<int>(&out.threads), "render threads (default: every core); images do not depend on it")
       ("allow_system", po::bool_switch(&out.allowSystem), "let `system` commands in the scene run shell commands")
       ("sandbox", po::value<std::string>(&out.sandbox), "which shader libraries run in locked-down worker processes: off, untrusted (default: all but the base library, the installed ones and -trust ones) or all")
@@ -179,7 +179,7 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
     return false;
   }
   if (taskSizeGiven && (out.taskSize < 0 || out.taskSize > 65536)) {
-    problem = "-task_size takes a number of rows from 0 (sandray's choice) to 65536";
+    problem = "-task_size takes the pixels a side of a task, from 0 (sandray's choice) to 65536";
     return false;
   }
   if (out.threads < 0 || out.threads > 1024) {

@@ -22,7 +22,7 @@ struct CommandLine {
   std::vector<std::string> trusted;   // -trust PATH: a shader library that runs in the renderer process
   double sandboxTimeout = 0;          // -sandbox_timeout S: a sandboxed job's deadline; 0: from the scene size
   int sandboxMemory = 4096;           // -sandbox_memory MB: address space a worker may add
-  int taskSize = -1;                  // -task_size N: rows of a sandboxed render's bands; 0: sandray's choice, -1: the options'
+  int taskSize = -1;                  // -task_size N: pixels a side of a task; 0: sandray's choice, -1: the options'
   bool help = false;
   bool version = false;
   std::vector<std::string> files;

@@ -60,7 +60,7 @@ struct RenderOverrides : ViewOverrides {
   float filterWidth = 0, filterHeight = 0;  // 0: the filter's default
   std::string outputPath;                // -o / -file_name: replaces the camera's outputs
   std::string outputType;                // -file_type
-  int taskSize = -1;                     // -task_size: rows of a sandboxed render's bands; 0 sandray's choice, -1 the options'
+  int taskSize = -1;                     // -task_size: pixels a side of a task (a sandboxed render's bands hold as many); 0 sandray's choice, -1 the options'
 };
 
 }  // namespace sandray::render

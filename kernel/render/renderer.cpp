@@ -447,7 +447,7 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
     frame.threads = threads;
     frame.renderThreads = arena.max_concurrency();
     frame.triangles = stats_.triangles;
-    frame.bandRows = std::max(0, overrides_.taskSize >= 0 ? overrides_.taskSize : opt->task_size);
+    frame.taskSize = std::max(0, overrides_.taskSize >= 0 ? overrides_.taskSize : opt->task_size);
     frame.at = at;
     for (const auto& [tag, file] : textureFiles_) frame.textureFiles[tag] = canonicalPath(file.path);
     auto startWorkers = std::chrono::steady_clock::now();

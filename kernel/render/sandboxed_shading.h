@@ -34,7 +34,7 @@ struct SandboxedFrame {
   int threads = 1;          // the render's threads (-threads): the worker's shading threads
   int renderThreads = 1;    // the host's threads asking for bands: up to kRenderThreadsPerShadingThread as many
   size_t triangles = 0;     // the scene's size, for the default job deadline
-  int bandRows = 0;         // rows of a band (`task size`, -task_size); 0: the engine's choice
+  int taskSize = 0;         // `task size` (-task_size): pixels a side of mental ray's square tasks; 0: the engine's choice
   SourceLocation at;        // the render statement
   std::map<db::Tag, std::string> textureFiles;  // image texture elements: the files they resolved to
 };
