@@ -233,6 +233,7 @@ bool Renderer::setUpView(const db::StoredElement& cameraInstance, const db::Stor
     opt->refraction_depth = overrides_.refractionDepth;
     opt->trace_depth = overrides_.traceDepthSum;
   }
+  if (overrides_.taskSize >= 0) opt->task_size = overrides_.taskSize;
   CameraSettings cs;
   cs.orthographic = cam->orthographic != 0;
   cs.focal = cam->focal;
@@ -447,7 +448,7 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
     frame.threads = threads;
     frame.renderThreads = arena.max_concurrency();
     frame.triangles = stats_.triangles;
-    frame.taskSize = std::max(0, overrides_.taskSize >= 0 ? overrides_.taskSize : opt->task_size);
+    frame.taskSize = std::max(0, opt->task_size);
     frame.at = at;
     for (const auto& [tag, file] : textureFiles_) frame.textureFiles[tag] = canonicalPath(file.path);
     auto startWorkers = std::chrono::steady_clock::now();
