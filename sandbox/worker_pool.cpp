@@ -23,10 +23,6 @@ namespace {
 
 using Seconds = std::chrono::duration<double>;
 
-// Where shader libraries' own dependencies and the C++ runtime may be read from.
-const char* const kSystemFolders[] = {"/lib", "/lib64", "/usr/lib", "/usr/lib64", "/usr/local/lib",
-                                      "/etc/ld.so.cache", "/sys/devices/system/cpu",
-                                      "/proc/self"};  // its own process only: Landlock resolves it to the worker's pid
 
 // One render's image from a sandbox worker: one process with a shading thread per thread of
 // the render (measured against a process per thread: one BVH build and one start instead of
@@ -206,6 +202,13 @@ class PooledShading final : public render::SandboxedShading {
 
 }  // namespace
 
+const std::vector<std::string>& systemReadableFolders() {
+  static const std::vector<std::string> folders = {
+      "/lib", "/lib64", "/usr/lib", "/usr/lib64", "/usr/local/lib", "/etc/ld.so.cache", "/sys/devices/system/cpu",
+      "/proc/self"};  // its own process only: Landlock resolves it to the worker's pid
+  return folders;
+}
+
 std::string findWorkerExecutable() {
   if (const char* env = std::getenv("SANDRAY_WORKER"); env && *env) return env;
   char self[4096];
@@ -263,7 +266,7 @@ void WorkerPool::describeScene(const db::Database& db, const std::map<db::Tag, s
                                int verbosity, WorkerLaunch& launch) const {
   launch.workerPath = settings_.workerPath;
   launch.snapshot = writeSceneSnapshot(db, libraries_, textureFiles, &launch.snapshotLines);
-  std::set<std::string> folders(std::begin(kSystemFolders), std::end(kSystemFolders));
+  std::set<std::string> folders(systemReadableFolders().begin(), systemReadableFolders().end());
   for (const plugins::LinkedLibraryFile& l : libraries_.libraries()) folders.insert(folderOf(l.canonical));
   for (const auto& [tag, file] : textureFiles)
     if (!file.empty()) folders.insert(folderOf(file));

@@ -74,4 +74,8 @@ class WorkerPool final : public render::SandboxEngine, public SandboxedCallHandl
 // else this build's, else the installed one.
 std::string findWorkerExecutable();
 
+// Where shader libraries' own dependencies and the C++ runtime may be read from: the folders
+// every worker may read, besides its libraries' and textures'.
+const std::vector<std::string>& systemReadableFolders();
+
 }  // namespace sandray::sandbox

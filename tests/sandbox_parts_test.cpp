@@ -201,7 +201,8 @@ TEST(WorkerStart, ALibraryThatHangsAsItLoadsIsNamed) {
   sandbox::WorkerLaunch launch;
   launch.workerPath = sandbox::findWorkerExecutable();
   launch.snapshot = "link \"" + library + "\"\n";
-  launch.readableFolders = "/lib\n/lib64\n/usr/lib\n/usr/lib64\n" + library.substr(0, library.rfind('/')) + "\n";
+  for (const std::string& folder : sandbox::systemReadableFolders()) launch.readableFolders += folder + "\n";
+  launch.readableFolders += library.substr(0, library.rfind('/')) + "\n";
   launch.callOnly = true;
   launch.setupTimeout = std::chrono::milliseconds(4000);
   CollectingSink sink;
