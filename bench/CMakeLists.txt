@@ -27,7 +27,8 @@ add_library(accuracy_shaders MODULE accuracy/accuracy_shaders.c)
 set_target_properties(accuracy_shaders PROPERTIES PREFIX "" C_STANDARD 99 C_VISIBILITY_PRESET hidden)
 target_link_libraries(accuracy_shaders PRIVATE sandray::sdk m)
 
-add_library(accuracy_support STATIC accuracy/run_sandray.cpp accuracy/image_measures.cpp accuracy/generated_scenes.cpp)
+add_library(accuracy_support STATIC accuracy/run_sandray.cpp accuracy/image_measures.cpp accuracy/generated_scenes.cpp
+            accuracy/level_oracle.cpp)
 target_include_directories(accuracy_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/accuracy)
 target_link_libraries(accuracy_support PUBLIC OpenImageIO::OpenImageIO PRIVATE sandray::warnings)
 add_library(sandray::accuracy_support ALIAS accuracy_support)

@@ -15,13 +15,18 @@ set logscale xy
 set xlabel 'render time (s)'
 set ylabel 'RMSE'
 set key top right
+set xrange [0.001:10]  # room above and on the right for the key
+set yrange [0.005:0.6]
 plot dir.'/aa.csv' using 5:(keep(6, 'uniform')) title 'uniform 1/4/16/64 spp' lw 2, \
      '' using 5:(keep(6, 'adaptive -1..3')) title 'adaptive -1 3', \
      '' using 5:(keep(6, 'adaptive 0..3')) title 'adaptive 0 3', \
      '' using 5:(keep(6, 'adaptive 1..3')) title 'adaptive 1 3', \
      '' using 5:(keep(6, 'adaptive 0..2')) title 'adaptive 0 2', \
-     '' using 5:(keep(6, 'adaptive 1..2')) title 'adaptive 1 2'
+     '' using 5:(keep(6, 'adaptive 1..2')) title 'adaptive 1 2', \
+     '' using 5:(keep(6, 'oracle 0..3')) title 'bound, from 1 spp' with points pt 7 ps 1.8, \
+     '' using 5:(keep(6, 'oracle 1..3')) title 'bound, from 4 spp' with points pt 5 ps 1.8
 set ylabel 'largest error of one pixel'
+set autoscale xy
 plot dir.'/aa.csv' using 5:(keep(7, 'uniform')) title 'uniform 1/4/16/64 spp' lw 2, \
      '' using 5:(keep(7, 'adaptive -1..3')) title 'adaptive -1 3', \
      '' using 5:(keep(7, 'adaptive 0..3')) title 'adaptive 0 3', \

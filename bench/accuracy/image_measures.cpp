@@ -40,6 +40,21 @@ Difference difference(const std::string& a, const std::string& reference) {
   return d;
 }
 
+std::vector<double> squaredErrors(const Image& image, const Image& reference) {
+  std::vector<double> errors;
+  if (image.width != reference.width || image.height != reference.height || image.channels < 3 || reference.channels < 3)
+    return errors;
+  errors.resize(size_t(image.width) * image.height);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const float *a = image.at(x, y), *b = reference.at(x, y);
+      double sum = 0;
+      for (int k = 0; k < 3; ++k) sum += (double(a[k]) - b[k]) * (double(a[k]) - b[k]);
+      errors[size_t(y) * image.width + x] = sum;
+    }
+  return errors;
+}
+
 EdgeMeasure measureEdge(const Image& image, int fromColumn) {
   EdgeMeasure m;
   std::vector<double> widths;

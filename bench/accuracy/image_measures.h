@@ -26,6 +26,9 @@ struct Difference {
 // r, g and b of `a` against `reference` (OIIO's ImageBufAlgo::compare).
 Difference difference(const std::string& a, const std::string& reference);
 
+// Pixel by pixel, the squared difference of r, g and b summed; empty when the sizes differ.
+std::vector<double> squaredErrors(const Image& image, const Image& reference);
+
 // The step from dark to light along the rows of an image of one near-vertical edge (dark
 // left, light right; channel r): the median over the rows of the 10%-90% rise in pixels, and
 // the largest overshoot above 1 and undershoot below 0 of any row, from column `fromColumn`.

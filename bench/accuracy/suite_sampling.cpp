@@ -1,11 +1,13 @@
 #include <algorithm>
 #include <cmath>
 #include <regex>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "image_measures.h"
+#include "level_oracle.h"
 #include "suites.h"
 
 namespace sandray::accuracy {
@@ -32,6 +34,64 @@ double whereReaches(std::vector<Point> curve, double target) {
 
 const int kAaPixels = 384 * 288;
 
+// The uniform renders' per-pixel errors and times for cheapestLevels. A pixel's time is its
+// level's measured render time shared out by what its samples cost: `missSeconds` a sample,
+// plus `hitSeconds` more for the share of the pixel that the reference's alpha says is covered.
+std::vector<LevelCosts> uniformLevelCosts(const std::vector<Measured>& uniform, const Image& reference,
+                                          double missSeconds, double hitSeconds) {
+  std::vector<double> weight(size_t(reference.width) * reference.height);
+  double weights = 0;
+  for (int y = 0; y < reference.height; ++y)
+    for (int x = 0; x < reference.width; ++x)
+      weights += weight[size_t(y) * reference.width + x] = missSeconds + hitSeconds * std::clamp(reference.at(x, y)[3], 0.0f, 1.0f);
+  std::vector<LevelCosts> levels;
+  for (const Measured& m : uniform) {
+    LevelCosts l;
+    l.squaredError = squaredErrors(readImage(m.image), reference);
+    if (l.squaredError.size() != weight.size()) throw std::runtime_error(m.image + " cannot be compared with the reference");
+    for (double w : weight) l.seconds.push_back(m.renderSeconds * w / weights);
+    levels.push_back(std::move(l));
+  }
+  return levels;
+}
+
+// The oracle's lines of the summary and rows of aa.csv: the least time any choice of a uniform
+// level per pixel needs to reach uniform 16's error (see level_oracle.h), from each first level.
+void levelOracle(BenchContext& bench, const std::vector<Measured>& uniform,
+                 const Measured& reference, std::vector<std::string>& rows) {
+  // The cost of a sample where nothing is hit, from the scene with nothing but its camera and light.
+  Measured empty = bench.render(bench.variant("aa.mi", "\"cam_i\" \"lamp_i\" \"bars_i\" \"floor_i\"", "\"cam_i\" \"lamp_i\""),
+                                "aa_empty", {"-samples", "2", "2"});
+  const Image ref = readImage(reference.image);
+  double covered = 0;
+  for (int y = 0; y < ref.height; ++y)
+    for (int x = 0; x < ref.width; ++x) covered += std::clamp(ref.at(x, y)[3], 0.0f, 1.0f);
+  const double samples16 = 16.0 * kAaPixels, missSeconds = empty.renderSeconds / samples16;
+  const double hitSeconds = std::max(0.0, uniform[2].renderSeconds - empty.renderSeconds) / (16.0 * covered);
+  std::vector<LevelCosts> levels = uniformLevelCosts(uniform, ref, missSeconds, hitSeconds);
+  double target = 0;
+  for (double e : levels[2].squaredError) target += e;
+  bench.summary(format("\nA sample costs %.1f ns where nothing is hit and %.1f ns more where something is (from uniform 16 "
+                       "and the scene emptied, %.3f s). Were every pixel's error at each uniform level known in advance, "
+                       "the cheapest levels per pixel that match uniform 16's error would take:\n",
+                       missSeconds * 1e9, hitSeconds * 1e9, empty.renderSeconds));
+  for (size_t first : {size_t(0), size_t(1)}) {
+    LevelChoice c = cheapestLevels(levels, first, target);
+    if (!c.reached) continue;
+    double spp = 0;
+    std::string shares;
+    for (size_t l = first; l < c.shareAtLevel.size(); ++l) {
+      spp += c.shareAtLevel[l] * double(1 << (2 * l));
+      shares += format("%s%.1f%% %d", shares.empty() ? "" : ", ", 100 * c.shareAtLevel[l], 1 << (2 * l));
+    }
+    const double rmse = std::sqrt(c.squaredError / (3.0 * kAaPixels));
+    rows.push_back(format("oracle %zu..3,-,-,%.2f,%.5f,%.6f,-", first, spp, c.seconds, rmse));
+    bench.summary(format("- from %d sample%s a pixel: %.3f s, **%.2fx** uniform 16's time, with %.2f samples per pixel "
+                         "(pixels given %s samples)", 1 << (2 * first), first ? "s" : "", c.seconds,
+                         c.seconds / uniform[2].renderSeconds, spp, shares.c_str()));
+  }
+}
+
 }  // namespace
 
 double eyeRays(const std::string& log) {
@@ -43,11 +103,12 @@ void antiAliasing(BenchContext& bench) {
   const std::string scene = bench.scene("aa.mi");
   Measured reference = bench.render(scene, "aa_reference", {"-samples", "4", "4"}, 1);
   std::vector<std::string> rows;
-  std::vector<Point> uniform;
+  std::vector<Measured> uniform;
   double uniform16Seconds = 0, uniform16Rmse = 0, bestSpp = -1;
   for (int level = 0; level <= 3; ++level) {
     const std::string l = std::to_string(level);
     Measured m = bench.render(scene, "aa_uniform" + l, {"-samples", l, l});
+    uniform.push_back(m);
     Difference d = difference(m.image, reference.image);
     const double spp = eyeRays(m.log) / kAaPixels;
     rows.push_back(format("uniform,%d %d,-,%.2f,%.5f,%.6f,%.5f", level, level, spp, m.renderSeconds, d.rmse, d.maxError));
@@ -82,7 +143,6 @@ void antiAliasing(BenchContext& bench) {
     if (t > 0 && (best < 0 || t < best))
       best = t, bestSpp = whereReaches(bySamples, uniform16Rmse), bestCurve = format("adaptive %d..%d", minLevel, maxLevel);
   }
-  bench.writeCsv("aa", "method,samples,contrast,spp,render_s,rmse,max_error", rows);
   if (best > 0)
     bench.summary(format("\nAdaptive sampling (%s) reaches the RMSE of uniform 16 samples per pixel (%.5f) in %.3f s "
                          "against %.3f s: **%.2fx** its time (goal <= 0.4x), with %.1f samples per pixel "
@@ -91,6 +151,8 @@ void antiAliasing(BenchContext& bench) {
                          bestSpp / 16));
   else
     bench.summary(format("\nNo adaptive setting reached the RMSE of uniform 16 samples per pixel (%.5f).\n", uniform16Rmse));
+  levelOracle(bench, uniform, reference, rows);
+  bench.writeCsv("aa", "method,samples,contrast,spp,render_s,rmse,max_error", rows);
 }
 
 void areaLightNoise(BenchContext& bench) {
