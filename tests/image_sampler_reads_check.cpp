@@ -51,17 +51,20 @@ int main() {
         s.filter = PixelFilter::named(filter, nullptr);
         s.x0 = 3, s.y0 = 2, s.x1 = 40, s.y1 = 29;  // a window inside a larger image
         const int imageWidth = 45, imageHeight = 31;
-        std::vector<float> pixels(size_t(imageWidth) * imageHeight * 4), depth(size_t(imageWidth) * imageHeight);
-        sampleImage(s, source, pixels.data(), depth.data(), imageWidth, nullptr);
-        bright += brightValues(pixels) + brightValues(depth);
-        const int rows = s.y1 - s.y0, width = s.x1 - s.x0;
-        for (int band : {1, 4, 7})
-          for (int first = 0; first < rows; first += band) {
-            const int last = std::min(rows, first + band);
-            std::vector<float> rgba(size_t(4) * width * (last - first)), depths(size_t(width) * (last - first));
-            sampleWindowRows(s, source, first, last, rgba.data(), depths.data());
-            bright += brightValues(rgba) + brightValues(depths);
-          }
+        // Without a depth image, narrow filters read the corners of unsplit cells and leave them unfilled.
+        for (bool withDepth : {true, false}) {
+          std::vector<float> pixels(size_t(imageWidth) * imageHeight * 4), depth(size_t(imageWidth) * imageHeight);
+          sampleImage(s, source, pixels.data(), withDepth ? depth.data() : nullptr, imageWidth, nullptr);
+          bright += brightValues(pixels) + (withDepth ? brightValues(depth) : 0);
+          const int rows = s.y1 - s.y0, width = s.x1 - s.x0;
+          for (int band : {1, 4, 7})
+            for (int first = 0; first < rows; first += band) {
+              const int last = std::min(rows, first + band);
+              std::vector<float> rgba(size_t(4) * width * (last - first)), depths(size_t(width) * (last - first));
+              sampleWindowRows(s, source, first, last, rgba.data(), withDepth ? depths.data() : nullptr);
+              bright += brightValues(rgba) + (withDepth ? brightValues(depths) : 0);
+            }
+        }
       }
   std::printf("%zu values above one half\n", bright);
   return bright > 0 ? 0 : 1;

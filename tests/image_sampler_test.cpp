@@ -240,19 +240,19 @@ float ringsAndEdge(float x, float y) {
 }
 
 // The window rendered in bands of `height` rows by sampleWindowRows, into the same layout
-// as render(): rgba, then the depth image.
-std::vector<float> renderInBands(const SamplingSettings& s, SampleSource& source, int height, std::vector<float>& depth) {
+// as render(): rgba, then the depth image (none when `depth` is null).
+std::vector<float> renderInBands(const SamplingSettings& s, SampleSource& source, int height, std::vector<float>* depth) {
   std::vector<float> pixels(size_t(kSize) * kSize * 4, -1.0f);
-  depth.assign(size_t(kSize) * kSize, -1.0f);
+  if (depth) depth->assign(size_t(kSize) * kSize, -1.0f);
   const int width = s.x1 - s.x0, rows = s.y1 - s.y0;
   for (int first = 0; first < rows; first += height) {
     const int last = std::min(rows, first + height);
     std::vector<float> rgba(size_t(width) * (last - first) * 4), z(size_t(width) * (last - first));
-    sampleWindowRows(s, source, first, last, rgba.data(), z.data());
+    sampleWindowRows(s, source, first, last, rgba.data(), depth ? z.data() : nullptr);
     for (int p = first; p < last; ++p) {
       const size_t at = size_t(s.y0 + p) * kSize + s.x0, from = size_t(p - first) * width;
       std::copy_n(&rgba[4 * from], 4 * width, &pixels[4 * at]);
-      std::copy_n(&z[from], width, &depth[at]);
+      if (depth) std::copy_n(&z[from], width, &(*depth)[at]);
     }
   }
   return pixels;
@@ -284,7 +284,7 @@ TEST(ImageSampler, BandsRenderedApartGiveTheWholeImageBitForBit) {
                                         << ", bands of " << height << " rows");
       FunctionSource bands(ringsAndEdge);
       std::vector<float> bandDepth;
-      EXPECT_EQ(renderInBands(s, bands, height, bandDepth), pixels);
+      EXPECT_EQ(renderInBands(s, bands, height, &bandDepth), pixels);
       EXPECT_EQ(bandDepth, depth);
       // Bands sample the rows their filter reaches and the cell rows beside them again,
       // except when both are the band's own rows.
@@ -292,6 +292,41 @@ TEST(ImageSampler, BandsRenderedApartGiveTheWholeImageBitForBit) {
         EXPECT_EQ(bands.count.load(), whole.count.load());
       else
         EXPECT_GE(bands.count.load(), whole.count.load());
+    }
+  }
+}
+
+// Without a depth image, a narrow filter weighs the corners of a pixel's unsplit cells instead
+// of the points they would fill: the same sum, so the same image to within rounding, and bands
+// rendered apart still give the whole image bit for bit.
+TEST(ImageSampler, PixelsFilteredFromCornersEqualPixelsFilteredFromPoints) {
+  struct Case {
+    int minLevel, maxLevel;
+    const char* filter;
+    float contrast;
+    int x0, y0, x1, y1;
+  };
+  const Case cases[] = {{1, 3, "box", 0.2f, 0, 0, kSize, kSize},   {0, 2, "box", 0.1f, 0, 0, kSize, kSize},
+                        {0, 3, "box", 0.05f, 2, 1, 31, 27},         {1, 2, "box", 100, 0, 0, kSize, kSize},
+                        {0, 1, "triangle", 0.1f, 0, 0, kSize, kSize}, {-1, 2, "box", 0.1f, 0, 0, kSize, kSize}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(::testing::Message() << "samples " << c.minLevel << " " << c.maxLevel << ", " << c.filter);
+    SamplingSettings s = settings(c.minLevel, c.maxLevel);
+    s.filter = PixelFilter::named(c.filter, nullptr);
+    std::fill_n(s.contrast, 4, c.contrast);
+    s.x0 = c.x0, s.y0 = c.y0, s.x1 = c.x1, s.y1 = c.y1;
+    std::vector<float> fromPoints(size_t(kSize) * kSize * 4, -1.0f), fromCorners(fromPoints), depth(size_t(kSize) * kSize);
+    FunctionSource a(ringsAndEdge), b(ringsAndEdge);
+    tbb::task_arena arena(2);
+    arena.execute([&] {
+      sampleImage(s, a, fromPoints.data(), depth.data(), kSize, nullptr);
+      sampleImage(s, b, fromCorners.data(), nullptr, kSize, nullptr);
+    });
+    EXPECT_EQ(a.count.load(), b.count.load());  // the same samples
+    for (size_t i = 0; i < fromPoints.size(); ++i) ASSERT_NEAR(fromCorners[i], fromPoints[i], 1e-6) << "float " << i;
+    for (int height : {1, 3, 20}) {
+      FunctionSource bands(ringsAndEdge);
+      EXPECT_EQ(renderInBands(s, bands, height, nullptr), fromCorners) << "bands of " << height << " rows";
     }
   }
 }

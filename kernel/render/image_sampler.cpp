@@ -142,10 +142,14 @@ class AdaptiveSampler : private LatticeLayout {
   // is done again for the rows two tasks share, and its sums are held for the task's rows.
   static constexpr int kFilterChunk = 16;
 
-  AdaptiveSampler(const SamplingSettings& s, SampleSource& source) : LatticeLayout(s), source_(source), lattice_(nx_) {}
+  AdaptiveSampler(const SamplingSettings& s, SampleSource& source) : LatticeLayout(s), source_(source), lattice_(nx_) {
+    cornerWeights(tapsX_, firstTapX_, cornerWeightsX_);
+    cornerWeights(tapsY_, firstTapY_, cornerWeightsY_);
+  }
 
   uint64_t run(float* pixels, float* depth, int imageWidth, ProgressBar* progress) {
     if (windowX_ == 0 || windowY_ == 0) return 0;
+    fromCorners_ = canFilterFromCorners(depth);
     // A band is worked on at once. Each ends in a wait for the slowest thread, so it is tall:
     // up to 512 lattice rows where the lattice takes no more than kBandBytes (bench/scenes/aa.mi,
     // median of 7: 64 rows 0.146 s, 128 rows 0.139 s, 256 rows 0.137 s, 512 rows 0.134 s with
@@ -189,6 +193,12 @@ class AdaptiveSampler : private LatticeLayout {
       int finalRow = cy1 == cellsY_ ? cy1 * cell_ : cy1 * cell_ - 1;
       int readyRows = nextPixelRow;
       while (readyRows < pixelRows && lastRowFor(readyRows) <= finalRow) ++readyRows;
+      if (fromCorners_)
+        for (int parity = 0; parity < 2; ++parity)  // pixel rows side by side share the lattice row between them
+          tbb::parallel_for(0, (readyRows - nextPixelRow - parity + 1) / 2, [&](int r) {
+            const int p = nextPixelRow + parity + 2 * r;
+            fillWhereRead(p, p + 1);
+          });
       tbb::parallel_for(tbb::blocked_range<int>(nextPixelRow, readyRows, kFilterChunk), [&](const tbb::blocked_range<int>& r) {
         const size_t first = size_t(settings_.y0 + r.begin()) * imageWidth + settings_.x0;
         filterRows(r.begin(), r.end(), pixels + 4 * first, depth ? depth + first : nullptr, size_t(imageWidth));
@@ -196,7 +206,9 @@ class AdaptiveSampler : private LatticeLayout {
       }, tbb::simple_partitioner());
       nextPixelRow = readyRows;
       // Keep what the next pixel rows read, and the band's lower edge, which the next band shares.
-      if (nextPixelRow < pixelRows) lattice_.dropBelow(std::min(firstRowFor(nextPixelRow), cy1 * cell_));
+      // Whether a pixel can be filtered from its corners depends on the cell row above it too.
+      if (nextPixelRow < pixelRows)
+        lattice_.dropBelow(std::min(firstRowFor(nextPixelRow) - (fromCorners_ ? cell_ : 0), cy1 * cell_));
     }
     return samples_;
   }
@@ -208,6 +220,7 @@ class AdaptiveSampler : private LatticeLayout {
     if (cyLo >= cyHi) return 0;
     lattice_.startAt(cyLo * cell_);
     lattice_.extendTo(cyHi * cell_);
+    fromCorners_ = canFilterFromCorners(depth);
     uint64_t taken = 0;
     for (int cy = cyLo; cy < cyHi; ++cy) {
       if (cell_ == 1)
@@ -216,6 +229,7 @@ class AdaptiveSampler : private LatticeLayout {
         sampleRow(cy, taken);
       source_.batchDone();
     }
+    if (fromCorners_) fillWhereRead(first, last);
     filterRows(first, last, rgba, depth, size_t(settings_.x1 - settings_.x0));
     return taken;
   }
@@ -366,7 +380,7 @@ class AdaptiveSampler : private LatticeLayout {
           for (size_t k = first; k < last; ++k)
             if (split[k]) finer.push_back(cells[k] + int64_t(q) * h * nx_), finer.push_back(cells[k] + int64_t(q) * h * nx_ + h);
         for (size_t k = first; k < last; ++k)
-          if (!split[k]) fill(int(cells[k] % nx_), int(row), s);
+          if (!split[k] && !(fromCorners_ && s == cell_)) fill(int(cells[k] % nx_), int(row), s);
         first = last;
       }
       cells.swap(finer);
@@ -399,6 +413,61 @@ class AdaptiveSampler : private LatticeLayout {
       }
     }
     return false;
+  }
+
+  // Filtering a pixel from the traced corners of its `min` cells, which refineRow then leaves
+  // unfilled: where a pixel's own cells and the cells beside its left and upper edges are all
+  // unsplit, every lattice point it reads is the bilinear interpolation of those corners, so
+  // the filter's taps fold into one weight per corner. That skips filling and reading 64 points
+  // a pixel at level 3 where nothing was refined (`samples 1 3`, bench/scenes/aa.mi at 1536 x
+  // 1152, medians of 5 alternating: contrast 0.2 1.491 s to 1.244 s, nothing split 0.860 s to
+  // 0.619 s; the same samples, pixels within a float's rounding). It needs the cells to lie
+  // inside pixels (`min` >= 0), taps inside the pixel (a narrow filter such as the box), and
+  // no depth, which is the nearest of the pixel's points, interpolated ones included.
+  bool canFilterFromCorners(const float* depth) const {
+    const bool narrow = firstTapX_ >= 0 && firstTapX_ + int(tapsX_.size()) <= side_ && firstTapY_ >= 0 &&
+                        firstTapY_ + int(tapsY_.size()) <= side_;
+    return !depth && minLevel_ >= 0 && cell_ > 1 && narrow && !cornerWeightsX_.empty() && !cornerWeightsY_.empty();
+  }
+
+  // The taps' weights folded onto the corners of the `min` cells across a pixel (side_ / cell_
+  // + 1 of them), normalised; empty when they sum to nothing.
+  void cornerWeights(const std::vector<float>& taps, int firstTap, std::vector<double>& weights) const {
+    weights.assign(size_t(side_ / cell_ + 1), 0.0);
+    double sum = 0;
+    for (size_t t = 0; t < taps.size(); ++t) {
+      const int i = firstTap + int(t);
+      for (size_t k = 0; k < weights.size(); ++k)
+        weights[k] += double(taps[t]) * std::max(0.0, 1.0 - std::fabs(double(i - int(k) * cell_)) / cell_);
+      sum += taps[t];
+    }
+    if (std::fabs(sum) <= 1e-12) return weights.clear();
+    for (double& w : weights) w /= sum;
+  }
+
+  // A cell is split exactly when its centre is traced: no other cell's split traces that point.
+  bool isSplit(int i0, int j0) { return lattice_.state(i0 + cell_ / 2, j0 + cell_ / 2) == kTraced; }
+
+  // Whether pixel (px, p) of the window is filtered from its corners (see canFilterFromCorners).
+  bool readsOnlyCorners(int px, int p) {
+    const int i0 = px * side_, j0 = p * side_;
+    for (int j = j0 - (p > 0 ? cell_ : 0); j < j0 + side_; j += cell_)
+      for (int i = i0 - (px > 0 ? cell_ : 0); i < i0 + side_; i += cell_)
+        if ((i >= i0 || j >= j0) && isSplit(i, j)) return false;
+    return true;
+  }
+
+  // The `min` cells refineRow left unfilled in pixel rows [first, last), filled where their
+  // pixel reads its points.
+  void fillWhereRead(int first, int last) {
+    const int width = settings_.x1 - settings_.x0;
+    for (int p = first; p < last; ++p)
+      for (int px = 0; px < width; ++px) {
+        if (readsOnlyCorners(px, p)) continue;
+        for (int j = p * side_; j < (p + 1) * side_; j += cell_)
+          for (int i = px * side_; i < (px + 1) * side_; i += cell_)
+            if (!isSplit(i, j)) fill(i, j, cell_);
+      }
   }
 
   // Points inside an unsplit cell are interpolated from its corners; a point on an edge
@@ -505,6 +574,10 @@ class AdaptiveSampler : private LatticeLayout {
     int width = settings_.x1 - settings_.x0;
     const int taps = int(tapsX_.size());
     for (int px = 0; px < width; ++px) {
+      if (fromCorners_ && readsOnlyCorners(px, p)) {
+        filterFromCorners(px, p, rgba + 4 * size_t(px));
+        continue;
+      }
       double sum[4] = {0, 0, 0, 0}, weights = 0;
       // The taps that fall inside the window, found once for the pixel's column.
       const int i0 = px * side_ + firstTapX_;
@@ -527,6 +600,18 @@ class AdaptiveSampler : private LatticeLayout {
     }
   }
 
+  void filterFromCorners(int px, int p, float* rgba) {
+    double sum[4] = {0, 0, 0, 0};
+    for (size_t l = 0; l < cornerWeightsY_.size(); ++l) {
+      const float* c = lattice_.color(px * side_, p * side_ + int(l) * cell_);
+      for (size_t k = 0; k < cornerWeightsX_.size(); ++k, c += kSampleValues * cell_) {
+        const double w = cornerWeightsY_[l] * cornerWeightsX_[k];
+        for (int q = 0; q < 4; ++q) sum[q] += w * c[q];
+      }
+    }
+    for (int q = 0; q < 4; ++q) rgba[q] = static_cast<float>(sum[q]);
+  }
+
   // The nearest depth among the pixel's own lattice points; 0 when none of them hit anything.
   float nearestDepth(int px, int p) {
     float nearest = 0;
@@ -541,6 +626,8 @@ class AdaptiveSampler : private LatticeLayout {
   SampleSource& source_;
   LatticeRows lattice_;
   std::atomic<uint64_t> samples_{0};
+  std::vector<double> cornerWeightsX_, cornerWeightsY_;  // see cornerWeights
+  bool fromCorners_ = false;                           // see canFilterFromCorners
 };
 
 }  // namespace

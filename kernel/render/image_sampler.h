@@ -8,7 +8,8 @@
 // rows of `min` cells excepted): a feature caught at one cell's corner is followed into its
 // neighbours. A cell that is not split fills the finer lattice points inside it by
 // bilinear interpolation of its corners. The pixel filter then gathers the lattice points
-// of level max(0, max) around each pixel.
+// of level max(0, max) around each pixel (where a narrow filter reads only unsplit cells, it
+// weighs their corners instead, which is the same sum without the points).
 //
 // A sample's position and colour depend only on its lattice point, and the order in which
 // cells are worked on is fixed (cell rows of even index, then odd, band by band): the image
