@@ -26,27 +26,58 @@ BenchContext::BenchContext(SandrayCommand sandray, std::string scenesDir, std::s
 
 BenchContext::~BenchContext() { fs::remove_all(work_); }
 
-Measured BenchContext::render(const std::string& scene, const std::string& name, const std::vector<std::string>& args,
-                              int runs) const {
-  Measured m;
-  m.image = work_ + "/" + name + ".exr";
+namespace {
+
+// A job's runs as they come, reduced to medians by finish().
+struct Runs {
   std::vector<double> render, wall, compile, read;
-  for (int r = 0; r < (runs > 0 ? runs : runs_); ++r) {
-    RunResult run = sandray_.run(scene, m.image, args);
-    if (!run.ok()) throw std::runtime_error("sandray failed on " + scene + " (" + name + "):\n" + run.log);
+  std::string log;
+  void add(const RunResult& run) {
     render.push_back(run.renderSeconds);
     wall.push_back(run.wallSeconds);
     compile.push_back(run.compileSeconds);
     read.push_back(run.readSeconds);
-    m.log = run.log;
+    log = run.log;
   }
-  m.renderSeconds = median(render);
-  m.wallSeconds = median(wall);
-  m.compileSeconds = median(compile);
-  m.readSeconds = median(read);
-  m.ok = true;
-  return m;
+  Measured finish(std::string image) const {
+    Measured m;
+    m.image = std::move(image);
+    m.log = log;
+    m.renderSeconds = median(render);
+    m.wallSeconds = median(wall);
+    m.compileSeconds = median(compile);
+    m.readSeconds = median(read);
+    m.ok = true;
+    return m;
+  }
+};
+
+}  // namespace
+
+Measured BenchContext::render(const std::string& scene, const std::string& name, const std::vector<std::string>& args,
+                              int runs) const {
+  std::vector<Measured> m = renderRounds({RenderJob{scene, name, args}}, runs);
+  return m.front();
 }
+
+std::vector<Measured> BenchContext::renderRounds(const std::vector<RenderJob>& jobs) const {
+  return renderRounds(jobs, runs_);
+}
+
+std::vector<Measured> BenchContext::renderRounds(const std::vector<RenderJob>& jobs, int runs) const {
+  std::vector<Runs> runsOf(jobs.size());
+  for (int r = 0; r < (runs > 0 ? runs : runs_); ++r)
+    for (size_t j = 0; j < jobs.size(); ++j) {
+      RunResult run = sandray_.run(jobs[j].scene, imageOf(jobs[j]), jobs[j].args);
+      if (!run.ok()) throw std::runtime_error("sandray failed on " + jobs[j].scene + " (" + jobs[j].name + "):\n" + run.log);
+      runsOf[j].add(run);
+    }
+  std::vector<Measured> measured;
+  for (size_t j = 0; j < jobs.size(); ++j) measured.push_back(runsOf[j].finish(imageOf(jobs[j])));
+  return measured;
+}
+
+std::string BenchContext::imageOf(const RenderJob& job) const { return work_ + "/" + job.name + ".exr"; }
 
 std::string BenchContext::scene(const std::string& file) const { return scenes_ + "/" + file; }
 

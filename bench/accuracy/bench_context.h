@@ -18,6 +18,12 @@ struct Measured {
   bool ok = false;
 };
 
+// One setting of a part: what renderRounds renders.
+struct RenderJob {
+  std::string scene, name;
+  std::vector<std::string> args;
+};
+
 class BenchContext {
  public:
   BenchContext(SandrayCommand sandray, std::string scenesDir, std::string chartsDir, int runs);
@@ -27,6 +33,10 @@ class BenchContext {
   // A failed render stops the benchmark: its figures would mean nothing.
   Measured render(const std::string& scene, const std::string& name, const std::vector<std::string>& args,
                   int runs = 0) const;
+  // Renders every job `runs` times (the context's), round after round, each job once a
+  // round: the machine's load, which drifts over minutes on a shared machine, then weighs on
+  // every job alike, and ratios between them hold. One Measured per job, in order.
+  std::vector<Measured> renderRounds(const std::vector<RenderJob>& jobs) const;
   // bench/scenes/<file>, or a copy in the scratch folder with `from` replaced by `to`
   // (which must be there).
   std::string scene(const std::string& file) const;
@@ -42,6 +52,9 @@ class BenchContext {
   const std::string& work() const { return work_; }
 
  private:
+  std::vector<Measured> renderRounds(const std::vector<RenderJob>& jobs, int runs) const;
+  std::string imageOf(const RenderJob& job) const;  // work/<name>.exr
+
   SandrayCommand sandray_;
   std::string scenes_, charts_, work_;
   int runs_;

@@ -34,22 +34,22 @@ double whereReaches(std::vector<Point> curve, double target) {
 
 const int kAaPixels = 384 * 288;
 
-// The uniform renders' per-pixel errors and times for cheapestLevels. A pixel's time is its
-// level's measured render time shared out by what its samples cost: `missSeconds` a sample,
-// plus `hitSeconds` more for the share of the pixel that the reference's alpha says is covered.
+// The uniform renders' per-pixel errors and times for cheapestLevels. A pixel's time is what
+// its samples cost: `missSeconds` each, plus `hitSeconds` more for the share of the pixel that
+// the reference's alpha says is covered; level l takes 4^l samples.
 std::vector<LevelCosts> uniformLevelCosts(const std::vector<Measured>& uniform, const Image& reference,
                                           double missSeconds, double hitSeconds) {
-  std::vector<double> weight(size_t(reference.width) * reference.height);
-  double weights = 0;
+  std::vector<double> sampleSeconds(size_t(reference.width) * reference.height);
   for (int y = 0; y < reference.height; ++y)
     for (int x = 0; x < reference.width; ++x)
-      weights += weight[size_t(y) * reference.width + x] = missSeconds + hitSeconds * std::clamp(reference.at(x, y)[3], 0.0f, 1.0f);
+      sampleSeconds[size_t(y) * reference.width + x] = missSeconds + hitSeconds * std::clamp(reference.at(x, y)[3], 0.0f, 1.0f);
   std::vector<LevelCosts> levels;
-  for (const Measured& m : uniform) {
+  for (size_t level = 0; level < uniform.size(); ++level) {
     LevelCosts l;
-    l.squaredError = squaredErrors(readImage(m.image), reference);
-    if (l.squaredError.size() != weight.size()) throw std::runtime_error(m.image + " cannot be compared with the reference");
-    for (double w : weight) l.seconds.push_back(m.renderSeconds * w / weights);
+    l.squaredError = squaredErrors(readImage(uniform[level].image), reference);
+    if (l.squaredError.size() != sampleSeconds.size())
+      throw std::runtime_error(uniform[level].image + " cannot be compared with the reference");
+    for (double t : sampleSeconds) l.seconds.push_back(double(1 << (2 * level)) * t);
     levels.push_back(std::move(l));
   }
   return levels;
@@ -57,11 +57,10 @@ std::vector<LevelCosts> uniformLevelCosts(const std::vector<Measured>& uniform, 
 
 // The oracle's lines of the summary and rows of aa.csv: the least time any choice of a uniform
 // level per pixel needs to reach uniform 16's error (see level_oracle.h), from each first level.
-void levelOracle(BenchContext& bench, const std::vector<Measured>& uniform,
+// `empty`: uniform 16 on the scene with nothing but its camera and light, for the cost of a
+// sample where nothing is hit.
+void levelOracle(BenchContext& bench, const std::vector<Measured>& uniform, const Measured& empty,
                  const Measured& reference, std::vector<std::string>& rows) {
-  // The cost of a sample where nothing is hit, from the scene with nothing but its camera and light.
-  Measured empty = bench.render(bench.variant("aa.mi", "\"cam_i\" \"lamp_i\" \"bars_i\" \"floor_i\"", "\"cam_i\" \"lamp_i\""),
-                                "aa_empty", {"-samples", "2", "2"});
   const Image ref = readImage(reference.image);
   double covered = 0;
   for (int y = 0; y < ref.height; ++y)
@@ -71,9 +70,9 @@ void levelOracle(BenchContext& bench, const std::vector<Measured>& uniform,
   std::vector<LevelCosts> levels = uniformLevelCosts(uniform, ref, missSeconds, hitSeconds);
   double target = 0;
   for (double e : levels[2].squaredError) target += e;
-  bench.summary(format("\nA sample costs %.1f ns where nothing is hit and %.1f ns more where something is (from uniform 16 "
+  bench.summary(format("\nA sample costs %.1f ns where nothing is hit and %.1f ns more where something is (fitted to uniform 16 "
                        "and the scene emptied, %.3f s). Were every pixel's error at each uniform level known in advance, "
-                       "the cheapest levels per pixel that match uniform 16's error would take:\n",
+                       "the cheapest levels per pixel that match uniform 16's error would cost, at those prices:\n",
                        missSeconds * 1e9, hitSeconds * 1e9, empty.renderSeconds));
   for (size_t first : {size_t(0), size_t(1)}) {
     LevelChoice c = cheapestLevels(levels, first, target);
@@ -102,19 +101,38 @@ double eyeRays(const std::string& log) {
 void antiAliasing(BenchContext& bench) {
   const std::string scene = bench.scene("aa.mi");
   Measured reference = bench.render(scene, "aa_reference", {"-samples", "4", "4"}, 1);
-  std::vector<std::string> rows;
-  std::vector<Measured> uniform;
-  double uniform16Seconds = 0, uniform16Rmse = 0, bestSpp = -1;
+  // Every setting in rounds: adaptive sampling's time is compared with uniform sampling's.
+  // Level 3 refines edges past uniform 16's accuracy; level 2 stops where it does.
+  const std::pair<int, int> ranges[] = {{-1, 3}, {0, 3}, {1, 3}, {0, 2}, {1, 2}};
+  const char* const contrasts[] = {"0.5", "0.2", "0.1", "0.05", "0.02"};
+  std::vector<RenderJob> jobs;
   for (int level = 0; level <= 3; ++level) {
     const std::string l = std::to_string(level);
-    Measured m = bench.render(scene, "aa_uniform" + l, {"-samples", l, l});
-    uniform.push_back(m);
+    jobs.push_back({scene, "aa_uniform" + l, {"-samples", l, l}});
+  }
+  for (auto [minLevel, maxLevel] : ranges)
+    for (const char* contrast : contrasts) {
+      const std::string mn = std::to_string(minLevel), mx = std::to_string(maxLevel);
+      jobs.push_back({scene, "aa_adaptive" + mn + "_" + mx + "_" + contrast,
+                      {"-samples", mn, mx, "-contrast", contrast, contrast, contrast, contrast}});
+    }
+  jobs.push_back({bench.variant("aa.mi", "\"cam_i\" \"lamp_i\" \"bars_i\" \"floor_i\"", "\"cam_i\" \"lamp_i\""), "aa_empty",
+                  {"-samples", "2", "2"}});
+  const std::vector<Measured> measured = bench.renderRounds(jobs);
+  const std::vector<Measured> uniform(measured.begin(), measured.begin() + 4);
+  size_t next = uniform.size();
+
+  std::vector<std::string> rows;
+  double uniform16Seconds = 0, uniform16Rmse = 0, bestSpp = -1;
+  for (int level = 0; level <= 3; ++level) {
+    const Measured& m = uniform[size_t(level)];
     Difference d = difference(m.image, reference.image);
     const double spp = eyeRays(m.log) / kAaPixels;
     rows.push_back(format("uniform,%d %d,-,%.2f,%.5f,%.6f,%.5f", level, level, spp, m.renderSeconds, d.rmse, d.maxError));
     if (level == 2) uniform16Seconds = m.renderSeconds, uniform16Rmse = d.rmse;
   }
   bench.summary("### Anti-aliasing (`bench/scenes/aa.mi`, 384 x 288, box filter; reference: 256 samples per pixel)\n");
+  bench.summary("_Its settings ran in rounds, each once a round, so that the machine's load fell on all of them alike._\n");
   bench.summary("| method | samples | contrast | samples per pixel | render s | RMSE | max error |\n| --- | --- | --- | ---: | ---: | ---: | ---: |");
   for (const std::string& r : rows) {
     std::string cells = std::regex_replace(r, std::regex(","), " | ");
@@ -122,14 +140,10 @@ void antiAliasing(BenchContext& bench) {
   }
   double best = -1;
   std::string bestCurve;
-  // Level 3 refines edges past uniform 16's accuracy; level 2 stops where it does.
-  const std::pair<int, int> ranges[] = {{-1, 3}, {0, 3}, {1, 3}, {0, 2}, {1, 2}};
   for (auto [minLevel, maxLevel] : ranges) {
     std::vector<Point> curve, bySamples;
-    for (const char* contrast : {"0.5", "0.2", "0.1", "0.05", "0.02"}) {
-      const std::string mn = std::to_string(minLevel), mx = std::to_string(maxLevel);
-      Measured m = bench.render(scene, "aa_adaptive" + mn + "_" + mx + "_" + contrast,
-                                {"-samples", mn, mx, "-contrast", contrast, contrast, contrast, contrast});
+    for (const char* contrast : contrasts) {
+      const Measured& m = measured[next++];
       Difference d = difference(m.image, reference.image);
       const double spp = eyeRays(m.log) / kAaPixels;
       std::string row = format("adaptive %d..%d,%d %d,%s,%.2f,%.5f,%.6f,%.5f", minLevel, maxLevel, minLevel, maxLevel,
@@ -151,7 +165,7 @@ void antiAliasing(BenchContext& bench) {
                          bestSpp / 16));
   else
     bench.summary(format("\nNo adaptive setting reached the RMSE of uniform 16 samples per pixel (%.5f).\n", uniform16Rmse));
-  levelOracle(bench, uniform, reference, rows);
+  levelOracle(bench, uniform, measured[next], reference, rows);
   bench.writeCsv("aa", "method,samples,contrast,spp,render_s,rmse,max_error", rows);
 }
 
