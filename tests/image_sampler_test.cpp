@@ -308,15 +308,22 @@ TEST(ImageSampler, PixelsFilteredFromCornersEqualPixelsFilteredFromPoints) {
   };
   const Case cases[] = {{1, 3, "box", 0.2f, 0, 0, kSize, kSize},   {0, 2, "box", 0.1f, 0, 0, kSize, kSize},
                         {0, 3, "box", 0.05f, 2, 1, 31, 27},         {1, 2, "box", 100, 0, 0, kSize, kSize},
-                        {0, 1, "triangle", 0.1f, 0, 0, kSize, kSize}, {-1, 2, "box", 0.1f, 0, 0, kSize, kSize}};
+                        {0, 1, "triangle", 0.1f, 0, 0, kSize, kSize}, {-1, 2, "box", 0.1f, 0, 0, kSize, kSize},
+                        {-2, 1, "box", 0.05f, 3, 5, 29, 30},          {-3, -1, "box", 0.1f, 1, 2, 31, 27},
+                        {-2, 0, "box", 0.1f, 0, 0, kSize, kSize}};
+  // The rings split most cells; the edge over a gentle ramp leaves most of them whole, and
+  // their corners unequal.
+  auto edgeOnARamp = [](float x, float y) { return 0.5f * edge(x, y) + 0.003f * x + 0.002f * y; };
+  for (float (*image)(float, float) : {+ringsAndEdge, +edgeOnARamp})
   for (const Case& c : cases) {
-    SCOPED_TRACE(::testing::Message() << "samples " << c.minLevel << " " << c.maxLevel << ", " << c.filter);
+    SCOPED_TRACE(::testing::Message() << "samples " << c.minLevel << " " << c.maxLevel << ", " << c.filter
+                                      << (image == ringsAndEdge ? ", rings and the edge" : ", the edge on a ramp"));
     SamplingSettings s = settings(c.minLevel, c.maxLevel);
     s.filter = PixelFilter::named(c.filter, nullptr);
     std::fill_n(s.contrast, 4, c.contrast);
     s.x0 = c.x0, s.y0 = c.y0, s.x1 = c.x1, s.y1 = c.y1;
     std::vector<float> fromPoints(size_t(kSize) * kSize * 4, -1.0f), fromCorners(fromPoints), depth(size_t(kSize) * kSize);
-    FunctionSource a(ringsAndEdge), b(ringsAndEdge);
+    FunctionSource a(image), b(image);
     tbb::task_arena arena(2);
     arena.execute([&] {
       sampleImage(s, a, fromPoints.data(), depth.data(), kSize, nullptr);
@@ -325,7 +332,7 @@ TEST(ImageSampler, PixelsFilteredFromCornersEqualPixelsFilteredFromPoints) {
     EXPECT_EQ(a.count.load(), b.count.load());  // the same samples
     for (size_t i = 0; i < fromPoints.size(); ++i) ASSERT_NEAR(fromCorners[i], fromPoints[i], 1e-6) << "float " << i;
     for (int height : {1, 3, 20}) {
-      FunctionSource bands(ringsAndEdge);
+      FunctionSource bands(image);
       EXPECT_EQ(renderInBands(s, bands, height, nullptr), fromCorners) << "bands of " << height << " rows";
     }
   }

@@ -193,12 +193,7 @@ class AdaptiveSampler : private LatticeLayout {
       int finalRow = cy1 == cellsY_ ? cy1 * cell_ : cy1 * cell_ - 1;
       int readyRows = nextPixelRow;
       while (readyRows < pixelRows && lastRowFor(readyRows) <= finalRow) ++readyRows;
-      if (fromCorners_)
-        for (int parity = 0; parity < 2; ++parity)  // pixel rows side by side share the lattice row between them
-          tbb::parallel_for(0, (readyRows - nextPixelRow - parity + 1) / 2, [&](int r) {
-            const int p = nextPixelRow + parity + 2 * r;
-            fillWhereRead(p, p + 1);
-          });
+      if (fromCorners_) fillWhereReadInParallel(nextPixelRow, readyRows);
       tbb::parallel_for(tbb::blocked_range<int>(nextPixelRow, readyRows, kFilterChunk), [&](const tbb::blocked_range<int>& r) {
         const size_t first = size_t(settings_.y0 + r.begin()) * imageWidth + settings_.x0;
         filterRows(r.begin(), r.end(), pixels + 4 * first, depth ? depth + first : nullptr, size_t(imageWidth));
@@ -416,58 +411,89 @@ class AdaptiveSampler : private LatticeLayout {
   }
 
   // Filtering a pixel from the traced corners of its `min` cells, which refineRow then leaves
-  // unfilled: where a pixel's own cells and the cells beside its left and upper edges are all
-  // unsplit, every lattice point it reads is the bilinear interpolation of those corners, so
-  // the filter's taps fold into one weight per corner. That skips filling and reading 64 points
-  // a pixel at level 3 where nothing was refined (`samples 1 3`, bench/scenes/aa.mi at 1536 x
-  // 1152, medians of 5 alternating: contrast 0.2 1.491 s to 1.244 s, nothing split 0.860 s to
-  // 0.619 s; the same samples, pixels within a float's rounding). It needs the cells to lie
-  // inside pixels (`min` >= 0), taps inside the pixel (a narrow filter such as the box), and
-  // no depth, which is the nearest of the pixel's points, interpolated ones included.
+  // unfilled: where the cells that hold a pixel's points, and the cells beside its left and
+  // upper edges where those are cell edges, are all unsplit, every lattice point it reads is
+  // the bilinear interpolation of those corners, so the filter's taps fold into one weight
+  // per corner. That skips filling and reading 64 points a pixel at level 3 where nothing was
+  // refined (bench/scenes/aa.mi at 1536 x 1152, medians of 5 alternating: `samples 1 3`
+  // contrast 0.2 1.491 s to 1.244 s, nothing split 0.860 s to 0.619 s; `-1 3` contrast 0.2
+  // 0.981 s to 0.825 s; the same samples, pixels within a float's rounding). It needs taps
+  // inside the pixel (a narrow filter such as the box), no depth (the nearest of the pixel's
+  // points, interpolated ones included), and more than one point a pixel: with one (`max` <=
+  // 0), filling it is cheaper than finding the corners (`samples -2 0`: 0.056 s to 0.066 s).
   bool canFilterFromCorners(const float* depth) const {
     const bool narrow = firstTapX_ >= 0 && firstTapX_ + int(tapsX_.size()) <= side_ && firstTapY_ >= 0 &&
                         firstTapY_ + int(tapsY_.size()) <= side_;
-    return !depth && minLevel_ >= 0 && cell_ > 1 && narrow && !cornerWeightsX_.empty() && !cornerWeightsY_.empty();
+    return !depth && cell_ > 1 && side_ > 1 && narrow && !cornerWeightsX_.empty() && !cornerWeightsY_.empty();
   }
 
-  // The taps' weights folded onto the corners of the `min` cells across a pixel (side_ / cell_
-  // + 1 of them), normalised; empty when they sum to nothing.
-  void cornerWeights(const std::vector<float>& taps, int firstTap, std::vector<double>& weights) const {
-    weights.assign(size_t(side_ / cell_ + 1), 0.0);
+  // Pixels along one axis whose points lie alike among the cells: one, or a cell's width of
+  // pixels when cells are wider than a pixel (`min` < 0).
+  int phases() const { return std::max(1, cell_ / side_); }
+  // The first cell corner at or before a pixel's first point, along one axis (cells are a
+  // power of two of lattice steps).
+  int firstCorner(int pixel) const { return (pixel * side_) & -cell_; }
+
+  // For each phase, the taps' weights folded onto the cell corners from firstCorner on,
+  // normalised; empty when they sum to nothing.
+  void cornerWeights(const std::vector<float>& taps, int firstTap, std::vector<std::vector<double>>& weights) const {
+    weights.assign(size_t(phases()), {});
     double sum = 0;
-    for (size_t t = 0; t < taps.size(); ++t) {
-      const int i = firstTap + int(t);
-      for (size_t k = 0; k < weights.size(); ++k)
-        weights[k] += double(taps[t]) * std::max(0.0, 1.0 - std::fabs(double(i - int(k) * cell_)) / cell_);
-      sum += taps[t];
-    }
+    for (float t : taps) sum += t;
     if (std::fabs(sum) <= 1e-12) return weights.clear();
-    for (double& w : weights) w /= sum;
+    for (int phase = 0; phase < phases(); ++phase) {
+      const int offset = phase * side_ % cell_;  // from the pixel's first corner to its first point
+      std::vector<double>& w = weights[size_t(phase)];
+      w.assign(size_t((offset + side_ + cell_ - 1) / cell_ + 1), 0.0);
+      for (size_t t = 0; t < taps.size(); ++t) {
+        const int i = offset + firstTap + int(t);
+        for (size_t k = 0; k < w.size(); ++k)
+          w[k] += double(taps[t]) * std::max(0.0, 1.0 - std::fabs(double(i - int(k) * cell_)) / cell_) / sum;
+      }
+    }
   }
 
   // A cell is split exactly when its centre is traced: no other cell's split traces that point.
   bool isSplit(int i0, int j0) { return lattice_.state(i0 + cell_ / 2, j0 + cell_ / 2) == kTraced; }
 
-  // Whether pixel (px, p) of the window is filtered from its corners (see canFilterFromCorners).
+  // Whether pixel (px, p) of the window is filtered from its corners (see canFilterFromCorners):
+  // the cells that hold its points, and those beside its left and upper edges when the edges
+  // are cells' edges, unsplit.
   bool readsOnlyCorners(int px, int p) {
-    const int i0 = px * side_, j0 = p * side_;
-    for (int j = j0 - (p > 0 ? cell_ : 0); j < j0 + side_; j += cell_)
-      for (int i = i0 - (px > 0 ? cell_ : 0); i < i0 + side_; i += cell_)
-        if ((i >= i0 || j >= j0) && isSplit(i, j)) return false;
+    const int i0 = px * side_, j0 = p * side_, ci = firstCorner(px), cj = firstCorner(p);
+    for (int j = cj - (j0 == cj && p > 0 ? cell_ : 0); j < j0 + side_; j += cell_)
+      for (int i = ci - (i0 == ci && px > 0 ? cell_ : 0); i < i0 + side_; i += cell_)
+        if ((i >= ci || j >= cj) && isSplit(i, j)) return false;
     return true;
   }
 
-  // The `min` cells refineRow left unfilled in pixel rows [first, last), filled where their
-  // pixel reads its points.
+  // The `min` cells refineRow left unfilled that hold the points of pixels in rows [first,
+  // last) that read them. A cell shared by several such pixels is filled once: fill() skips
+  // what it wrote before.
   void fillWhereRead(int first, int last) {
     const int width = settings_.x1 - settings_.x0;
     for (int p = first; p < last; ++p)
       for (int px = 0; px < width; ++px) {
         if (readsOnlyCorners(px, p)) continue;
-        for (int j = p * side_; j < (p + 1) * side_; j += cell_)
-          for (int i = px * side_; i < (px + 1) * side_; i += cell_)
+        for (int j = firstCorner(p); j < (p + 1) * side_; j += cell_)
+          for (int i = firstCorner(px); i < (px + 1) * side_; i += cell_)
             if (!isSplit(i, j)) fill(i, j, cell_);
       }
+  }
+
+  // fillWhereRead on the TBB threads, for pixel rows [first, last). Rows of cells side by side
+  // share the lattice row between them, so rows of cells of even index are filled together,
+  // then those of odd index (a cell row is the pixel rows it holds, or one pixel row that holds
+  // several cell rows).
+  void fillWhereReadInParallel(int first, int last) {
+    if (first >= last) return;
+    const int rowsPerGroup = phases();
+    const int g0 = first / rowsPerGroup, g1 = (last - 1) / rowsPerGroup + 1;
+    for (int parity = 0; parity < 2; ++parity)
+      tbb::parallel_for(0, (g1 - g0 - parity + 1) / 2, [&](int r) {
+        const int g = g0 + parity + 2 * r;
+        fillWhereRead(std::max(first, g * rowsPerGroup), std::min(last, (g + 1) * rowsPerGroup));
+      });
   }
 
   // Points inside an unsplit cell are interpolated from its corners; a point on an edge
@@ -601,11 +627,13 @@ class AdaptiveSampler : private LatticeLayout {
   }
 
   void filterFromCorners(int px, int p, float* rgba) {
+    const std::vector<double>& wx = cornerWeightsX_[size_t(px & (phases() - 1))];  // phases(): a power of two
+    const std::vector<double>& wy = cornerWeightsY_[size_t(p & (phases() - 1))];
     double sum[4] = {0, 0, 0, 0};
-    for (size_t l = 0; l < cornerWeightsY_.size(); ++l) {
-      const float* c = lattice_.color(px * side_, p * side_ + int(l) * cell_);
-      for (size_t k = 0; k < cornerWeightsX_.size(); ++k, c += kSampleValues * cell_) {
-        const double w = cornerWeightsY_[l] * cornerWeightsX_[k];
+    for (size_t l = 0; l < wy.size(); ++l) {
+      const float* c = lattice_.color(firstCorner(px), firstCorner(p) + int(l) * cell_);
+      for (size_t k = 0; k < wx.size(); ++k, c += kSampleValues * cell_) {
+        const double w = wy[l] * wx[k];
         for (int q = 0; q < 4; ++q) sum[q] += w * c[q];
       }
     }
@@ -626,7 +654,7 @@ class AdaptiveSampler : private LatticeLayout {
   SampleSource& source_;
   LatticeRows lattice_;
   std::atomic<uint64_t> samples_{0};
-  std::vector<double> cornerWeightsX_, cornerWeightsY_;  // see cornerWeights
+  std::vector<std::vector<double>> cornerWeightsX_, cornerWeightsY_;  // see cornerWeights
   bool fromCorners_ = false;                           // see canFilterFromCorners
 };
 
