@@ -224,7 +224,7 @@ class AdaptiveSampler : private LatticeLayout {
         sampleRow(cy, taken);
       source_.batchDone();
     }
-    if (fromCorners_) fillWhereRead(first, last);
+    if (fromCorners_) startCornerRows(first, last), fillWhereRead(first, last);
     filterRows(first, last, rgba, depth, size_t(settings_.x1 - settings_.x0));
     return taken;
   }
@@ -469,12 +469,15 @@ class AdaptiveSampler : private LatticeLayout {
 
   // The `min` cells refineRow left unfilled that hold the points of pixels in rows [first,
   // last) that read them. A cell shared by several such pixels is filled once: fill() skips
-  // what it wrote before.
+  // what it wrote before. Which pixels read only corners is kept for filterRow (rows from
+  // cornerRowsFirst_ on, set by the caller).
   void fillWhereRead(int first, int last) {
     const int width = settings_.x1 - settings_.x0;
     for (int p = first; p < last; ++p)
       for (int px = 0; px < width; ++px) {
-        if (readsOnlyCorners(px, p)) continue;
+        const bool corners = readsOnlyCorners(px, p);
+        readsCorners_[size_t(p - cornerRowsFirst_) * width + px] = corners;
+        if (corners) continue;
         for (int j = firstCorner(p); j < (p + 1) * side_; j += cell_)
           for (int i = firstCorner(px); i < (px + 1) * side_; i += cell_)
             if (!isSplit(i, j)) fill(i, j, cell_);
@@ -487,6 +490,7 @@ class AdaptiveSampler : private LatticeLayout {
   // several cell rows).
   void fillWhereReadInParallel(int first, int last) {
     if (first >= last) return;
+    startCornerRows(first, last);
     const int rowsPerGroup = phases();
     const int g0 = first / rowsPerGroup, g1 = (last - 1) / rowsPerGroup + 1;
     for (int parity = 0; parity < 2; ++parity)
@@ -494,6 +498,12 @@ class AdaptiveSampler : private LatticeLayout {
         const int g = g0 + parity + 2 * r;
         fillWhereRead(std::max(first, g * rowsPerGroup), std::min(last, (g + 1) * rowsPerGroup));
       });
+  }
+
+  // Pixel rows [first, last) are the next whose readsOnlyCorners fillWhereRead keeps.
+  void startCornerRows(int first, int last) {
+    cornerRowsFirst_ = first;
+    readsCorners_.resize(size_t(last - first) * size_t(settings_.x1 - settings_.x0));
   }
 
   // Points inside an unsplit cell are interpolated from its corners; a point on an edge
@@ -600,7 +610,7 @@ class AdaptiveSampler : private LatticeLayout {
     int width = settings_.x1 - settings_.x0;
     const int taps = int(tapsX_.size());
     for (int px = 0; px < width; ++px) {
-      if (fromCorners_ && readsOnlyCorners(px, p)) {
+      if (fromCorners_ && readsCorners_[size_t(p - cornerRowsFirst_) * width + px]) {
         filterFromCorners(px, p, rgba + 4 * size_t(px));
         continue;
       }
@@ -656,6 +666,8 @@ class AdaptiveSampler : private LatticeLayout {
   std::atomic<uint64_t> samples_{0};
   std::vector<std::vector<double>> cornerWeightsX_, cornerWeightsY_;  // see cornerWeights
   bool fromCorners_ = false;                           // see canFilterFromCorners
+  std::vector<uint8_t> readsCorners_;                  // see fillWhereRead
+  int cornerRowsFirst_ = 0;
 };
 
 }  // namespace
