@@ -60,10 +60,6 @@ Measured BenchContext::render(const std::string& scene, const std::string& name,
   return m.front();
 }
 
-std::vector<Measured> BenchContext::renderRounds(const std::vector<RenderJob>& jobs) const {
-  return renderRounds(jobs, runs_);
-}
-
 std::vector<Measured> BenchContext::renderRounds(const std::vector<RenderJob>& jobs, int runs) const {
   std::vector<Runs> runsOf(jobs.size());
   for (int r = 0; r < (runs > 0 ? runs : runs_); ++r)

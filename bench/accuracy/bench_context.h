@@ -33,10 +33,10 @@ class BenchContext {
   // A failed render stops the benchmark: its figures would mean nothing.
   Measured render(const std::string& scene, const std::string& name, const std::vector<std::string>& args,
                   int runs = 0) const;
-  // Renders every job `runs` times (the context's), round after round, each job once a
-  // round: the machine's load, which drifts over minutes on a shared machine, then weighs on
+  // Renders every job `runs` times (`runs` 0: the context's), round after round, each job once
+  // a round: the machine's load, which drifts over minutes on a shared machine, then weighs on
   // every job alike, and ratios between them hold. One Measured per job, in order.
-  std::vector<Measured> renderRounds(const std::vector<RenderJob>& jobs) const;
+  std::vector<Measured> renderRounds(const std::vector<RenderJob>& jobs, int runs = 0) const;
   // bench/scenes/<file>, or a copy in the scratch folder with `from` replaced by `to`
   // (which must be there).
   std::string scene(const std::string& file) const;
@@ -52,7 +52,6 @@ class BenchContext {
   const std::string& work() const { return work_; }
 
  private:
-  std::vector<Measured> renderRounds(const std::vector<RenderJob>& jobs, int runs) const;
   std::string imageOf(const RenderJob& job) const;  // work/<name>.exr
 
   SandrayCommand sandray_;

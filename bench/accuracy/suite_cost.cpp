@@ -19,24 +19,13 @@ struct Pair {
   Measured inProcess, sandboxed;
 };
 Pair alternate(BenchContext& bench, const std::string& scene, const std::string& name, int taskSize) {
-  std::vector<double> wall[2], render[2];
-  Pair p;
+  std::vector<std::string> sandboxed = {"-threads", "2", "-sandbox", "all"};
+  if (taskSize > 0) sandboxed.insert(sandboxed.end(), {"-task_size", std::to_string(taskSize)});
   // At least five: the sandboxed runs vary most on a shared machine.
-  for (int r = 0; r < std::max(5, bench.runs()); ++r)
-    for (int s = 0; s < 2; ++s) {
-      std::vector<std::string> args = {"-threads", "2", "-sandbox", s ? "all" : "off"};
-      if (s && taskSize > 0) args.insert(args.end(), {"-task_size", std::to_string(taskSize)});
-      Measured m = bench.render(scene, name + (s ? "_sandboxed" : "_in_process"), args, 1);
-      wall[s].push_back(m.wallSeconds);
-      render[s].push_back(m.renderSeconds);
-      (s ? p.sandboxed : p.inProcess) = m;
-    }
-  for (int s = 0; s < 2; ++s) {
-    Measured& m = s ? p.sandboxed : p.inProcess;
-    m.wallSeconds = median(wall[s]);
-    m.renderSeconds = median(render[s]);
-  }
-  return p;
+  std::vector<Measured> m = bench.renderRounds(
+      {{scene, name + "_in_process", {"-threads", "2", "-sandbox", "off"}}, {scene, name + "_sandboxed", sandboxed}},
+      std::max(5, bench.runs()));
+  return Pair{m[0], m[1]};
 }
 
 std::string triangles(int cells) { return std::to_string(2 * cells * cells); }

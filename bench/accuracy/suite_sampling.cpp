@@ -35,14 +35,12 @@ double whereReaches(std::vector<Point> curve, double target) {
 const int kAaPixels = 384 * 288;
 
 // The uniform renders' per-pixel errors and times for cheapestLevels. A pixel's time is what
-// its samples cost: `missSeconds` each, plus `hitSeconds` more for the share of the pixel that
-// the reference's alpha says is covered; level l takes 4^l samples.
+// its samples cost: `missSeconds` each, plus `hitSeconds` more for its share `coverage` that
+// something covers; level l takes 4^l samples.
 std::vector<LevelCosts> uniformLevelCosts(const std::vector<Measured>& uniform, const Image& reference,
-                                          double missSeconds, double hitSeconds) {
-  std::vector<double> sampleSeconds(size_t(reference.width) * reference.height);
-  for (int y = 0; y < reference.height; ++y)
-    for (int x = 0; x < reference.width; ++x)
-      sampleSeconds[size_t(y) * reference.width + x] = missSeconds + hitSeconds * std::clamp(reference.at(x, y)[3], 0.0f, 1.0f);
+                                          const std::vector<double>& coverage, double missSeconds, double hitSeconds) {
+  std::vector<double> sampleSeconds;
+  for (double c : coverage) sampleSeconds.push_back(missSeconds + hitSeconds * c);
   std::vector<LevelCosts> levels;
   for (size_t level = 0; level < uniform.size(); ++level) {
     LevelCosts l;
@@ -62,12 +60,13 @@ std::vector<LevelCosts> uniformLevelCosts(const std::vector<Measured>& uniform, 
 void levelOracle(BenchContext& bench, const std::vector<Measured>& uniform, const Measured& empty,
                  const Measured& reference, std::vector<std::string>& rows) {
   const Image ref = readImage(reference.image);
+  std::vector<double> coverage;  // the reference's alpha, pixel by pixel
   double covered = 0;
   for (int y = 0; y < ref.height; ++y)
-    for (int x = 0; x < ref.width; ++x) covered += std::clamp(ref.at(x, y)[3], 0.0f, 1.0f);
+    for (int x = 0; x < ref.width; ++x) covered += coverage.emplace_back(std::clamp(ref.at(x, y)[3], 0.0f, 1.0f));
   const double samples16 = 16.0 * kAaPixels, missSeconds = empty.renderSeconds / samples16;
   const double hitSeconds = std::max(0.0, uniform[2].renderSeconds - empty.renderSeconds) / (16.0 * covered);
-  std::vector<LevelCosts> levels = uniformLevelCosts(uniform, ref, missSeconds, hitSeconds);
+  std::vector<LevelCosts> levels = uniformLevelCosts(uniform, ref, coverage, missSeconds, hitSeconds);
   double target = 0;
   for (double e : levels[2].squaredError) target += e;
   bench.summary(format("\nA sample costs %.1f ns where nothing is hit and %.1f ns more where something is (fitted to uniform 16 "
