@@ -162,6 +162,6 @@ target_compile_definitions(sandray_stability_tests PRIVATE
 gtest_discover_tests(sandray_stability_tests DISCOVERY_TIMEOUT 60)
 
 # The measures of scripts/bench accuracy, on inputs worked out by hand.
-add_executable(sandray_accuracy_measure_tests level_oracle_test.cpp)
+add_executable(sandray_accuracy_measure_tests level_oracle_test.cpp image_measures_test.cpp)
 target_link_libraries(sandray_accuracy_measure_tests PRIVATE sandray::accuracy_support sandray::warnings GTest::gtest_main)
 gtest_discover_tests(sandray_accuracy_measure_tests DISCOVERY_TIMEOUT 60)

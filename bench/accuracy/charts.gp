@@ -10,7 +10,7 @@ keep(col, name) = (strcol(1) eq name) ? column(col) : 1/0
 
 # 1. Anti-aliasing: RMSE and max error against render time, uniform against adaptive.
 set output dir.'/aa.png'
-set multiplot layout 1,2 title 'Anti-aliasing (bench/scenes/aa.mi): error against a 256-sample reference'
+set multiplot layout 1,2 title 'Anti-aliasing (bench/scenes/aa.mi): error against a 1024-sample reference'
 set logscale xy
 set xlabel 'render time (s)'
 set ylabel 'RMSE'
@@ -23,6 +23,9 @@ plot dir.'/aa.csv' using 5:(keep(6, 'uniform')) title 'uniform 1/4/16/64 spp' lw
      '' using 5:(keep(6, 'adaptive 1..3')) title 'adaptive 1 3', \
      '' using 5:(keep(6, 'adaptive 0..2')) title 'adaptive 0 2', \
      '' using 5:(keep(6, 'adaptive 1..2')) title 'adaptive 1 2', \
+     '' using 5:(keep(6, 'uniform jitter')) title 'uniform, jitter 1' lw 2 dt 2, \
+     '' using 5:(keep(6, 'adaptive 1..3 jitter')) title 'adaptive 1 3, jitter 1' dt 2, \
+     '' using 5:(keep(6, 'adaptive 1..2 jitter')) title 'adaptive 1 2, jitter 1' dt 2, \
      '' using 5:(keep(6, 'oracle 0..3')) title 'bound, from 1 spp' with points pt 7 ps 1.8, \
      '' using 5:(keep(6, 'oracle 1..3')) title 'bound, from 4 spp' with points pt 5 ps 1.8
 set ylabel 'largest error of one pixel'
@@ -32,7 +35,10 @@ plot dir.'/aa.csv' using 5:(keep(7, 'uniform')) title 'uniform 1/4/16/64 spp' lw
      '' using 5:(keep(7, 'adaptive 0..3')) title 'adaptive 0 3', \
      '' using 5:(keep(7, 'adaptive 1..3')) title 'adaptive 1 3', \
      '' using 5:(keep(7, 'adaptive 0..2')) title 'adaptive 0 2', \
-     '' using 5:(keep(7, 'adaptive 1..2')) title 'adaptive 1 2'
+     '' using 5:(keep(7, 'adaptive 1..2')) title 'adaptive 1 2', \
+     '' using 5:(keep(7, 'uniform jitter')) title 'uniform, jitter 1' lw 2 dt 2, \
+     '' using 5:(keep(7, 'adaptive 1..3 jitter')) title 'adaptive 1 3, jitter 1' dt 2, \
+     '' using 5:(keep(7, 'adaptive 1..2 jitter')) title 'adaptive 1 2, jitter 1' dt 2
 unset multiplot
 
 # 2. Area-light noise against Lambert's closed form, with the 1/sqrt(N) line.

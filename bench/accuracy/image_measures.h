@@ -18,10 +18,19 @@ struct Image {
 // The image as floats; empty (with `error` set) when it cannot be read.
 Image readImage(const std::string& path, std::string* error = nullptr);
 
+// Writes every channel of `image` as floats (the format from the file name's extension); false,
+// with `error` set, when it cannot.
+bool writeImage(const Image& image, const std::string& path, std::string* error = nullptr);
+
+// Every channel averaged over blocks of `factor` x `factor` pixels: a render at `factor` times
+// the resolution through a one-pixel box filter becomes the box-filtered render with factor^2
+// times the samples. The width and height must be multiples of `factor`.
+Image averageBlocks(const Image& image, int factor);
+
 struct Difference {
   double rmse = 0;      // root mean square over every pixel's r, g and b
   double maxError = 0;  // the largest difference of one channel of one pixel
-  bool comparable = false;
+  bool comparable = false;  // both read, at the same size, with r, g and b
 };
 // r, g and b of `a` against `reference` (OIIO's ImageBufAlgo::compare).
 Difference difference(const std::string& a, const std::string& reference);

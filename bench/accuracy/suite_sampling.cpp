@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <regex>
 #include <stdexcept>
 #include <string>
@@ -32,7 +33,7 @@ double whereReaches(std::vector<Point> curve, double target) {
   return -1;
 }
 
-const int kAaPixels = 384 * 288;
+const int kAaWidth = 384, kAaHeight = 288, kAaPixels = kAaWidth * kAaHeight;
 
 // The uniform renders' per-pixel errors and times for cheapestLevels. A pixel's time is what
 // its samples cost: `missSeconds` each, plus `hitSeconds` more for its share `coverage` that
@@ -97,74 +98,141 @@ double eyeRays(const std::string& log) {
   return std::regex_search(log, m, std::regex("([0-9]+) eye rays")) ? std::stod(m[1]) : 0;
 }
 
+namespace {
+
+// One anti-aliasing setting, and what it measured: its row of aa.csv and of the page's table,
+// and its point on its method's curves.
+struct AaSetting {
+  std::string method;  // "uniform", "adaptive 1..3", ...
+  bool jitter;
+  int minLevel, maxLevel;
+  std::string contrast;  // "-" for uniform sampling
+  bool uniform() const { return contrast == "-"; }
+  std::string name() const { return method + (jitter ? " jitter" : ""); }
+};
+
+struct AaResult {
+  std::string row;
+  Point byTime, bySamples;
+};
+
+// An adaptive range's settings, by time and by samples per pixel.
+struct AaCurve {
+  std::string name;
+  std::vector<Point> byTime, bySamples;
+};
+
+AaResult measureAa(const AaSetting& s, const Measured& m, const std::string& reference) {
+  Difference d = difference(m.image, reference);
+  if (!d.comparable) throw std::runtime_error(m.image + " cannot be compared with the reference");
+  const double spp = eyeRays(m.log) / kAaPixels;
+  return {format("%s,%d %d,%s,%.2f,%.5f,%.6f,%.5f", s.name().c_str(), s.minLevel, s.maxLevel, s.contrast.c_str(), spp,
+                 m.renderSeconds, d.rmse, d.maxError),
+          {m.renderSeconds, d.rmse},
+          {spp, d.rmse}};
+}
+
+// The reference: 256 jittered samples a pixel (sandray's most) at twice the resolution,
+// averaged 2 x 2, which is 1024 a pixel through the scene's one-pixel box filter. Its own
+// error is shown by `check`, 256 jittered samples at the image's resolution, against it.
+Measured aaReference(BenchContext& bench, const std::string& jitteredScene) {
+  Measured fine = bench.render(jitteredScene, "aa_reference_2x",
+                               {"-samples", "4", "4", "-resolution", std::to_string(2 * kAaWidth), std::to_string(2 * kAaHeight)}, 1);
+  std::string error;
+  Image image = readImage(fine.image, &error);
+  if (image.empty()) throw std::runtime_error(fine.image + ": " + error);
+  fine.image = bench.work() + "/aa_reference.exr";
+  if (!writeImage(averageBlocks(image, 2), fine.image, &error)) throw std::runtime_error(fine.image + ": " + error);
+  return fine;
+}
+
+// The headline: where the best of `curves` reaches uniform 16's RMSE, against uniform 16's time.
+void equalRmseSummary(BenchContext& bench, const std::string& what, const Measured& uniform16, double uniform16Rmse,
+                      const std::vector<AaCurve>& curves) {
+  double best = -1, bestSpp = -1;
+  std::string bestCurve;
+  for (const AaCurve& c : curves) {
+    double t = whereReaches(c.byTime, uniform16Rmse);
+    if (t > 0 && (best < 0 || t < best)) best = t, bestSpp = whereReaches(c.bySamples, uniform16Rmse), bestCurve = c.name;
+  }
+  if (best > 0)
+    bench.summary(format("\n%s: adaptive sampling (%s) reaches the RMSE of uniform 16 samples per pixel (%.5f) in %.3f s "
+                         "against %.3f s: **%.2fx** its time (goal <= 0.4x), with %.1f samples per pixel "
+                         "(%.2fx as many).\n",
+                         what.c_str(), bestCurve.c_str(), uniform16Rmse, best, uniform16.renderSeconds,
+                         best / uniform16.renderSeconds, bestSpp, bestSpp / 16));
+  else
+    bench.summary(format("\n%s: no adaptive setting reached the RMSE of uniform 16 samples per pixel (%.5f).\n", what.c_str(),
+                         uniform16Rmse));
+}
+
+}  // namespace
+
 void antiAliasing(BenchContext& bench) {
   const std::string scene = bench.scene("aa.mi");
-  Measured reference = bench.render(scene, "aa_reference", {"-samples", "4", "4"}, 1);
+  const std::string jittered = bench.variant("aa.mi", "samples 0 0", "samples 0 0\n    jitter 1");
+  const Measured reference = aaReference(bench, jittered);
+  const Measured check = bench.render(jittered, "aa_reference_check", {"-samples", "4", "4"}, 1);
+
   // Every setting in rounds: adaptive sampling's time is compared with uniform sampling's.
-  // Level 3 refines edges past uniform 16's accuracy; level 2 stops where it does.
+  // Level 3 refines edges past uniform 16's accuracy; level 2 stops where it does. The scene
+  // as it is (no jitter: samples on a regular lattice), then with `jitter 1` for uniform
+  // sampling and the adaptive ranges that start at 4 samples a pixel.
   const std::pair<int, int> ranges[] = {{-1, 3}, {0, 3}, {1, 3}, {0, 2}, {1, 2}};
   const char* const contrasts[] = {"0.5", "0.2", "0.1", "0.05", "0.02"};
+  std::vector<AaSetting> settings;
   std::vector<RenderJob> jobs;
-  for (int level = 0; level <= 3; ++level) {
-    const std::string l = std::to_string(level);
-    jobs.push_back({scene, "aa_uniform" + l, {"-samples", l, l}});
-  }
-  for (auto [minLevel, maxLevel] : ranges)
-    for (const char* contrast : contrasts) {
-      const std::string mn = std::to_string(minLevel), mx = std::to_string(maxLevel);
-      jobs.push_back({scene, "aa_adaptive" + mn + "_" + mx + "_" + contrast,
-                      {"-samples", mn, mx, "-contrast", contrast, contrast, contrast, contrast}});
+  auto add = [&](bool jitter, const std::string& method, int minLevel, int maxLevel, const std::string& contrast) {
+    const std::string mn = std::to_string(minLevel), mx = std::to_string(maxLevel);
+    std::vector<std::string> args{"-samples", mn, mx};
+    if (contrast != "-") args.insert(args.end(), {"-contrast", contrast, contrast, contrast, contrast});
+    settings.push_back({method, jitter, minLevel, maxLevel, contrast});
+    jobs.push_back({jitter ? jittered : scene, "aa_" + std::string(jitter ? "j" : "") + mn + "_" + mx + "_" + contrast, args});
+  };
+  for (bool jitter : {false, true}) {
+    for (int level = 0; level <= 3; ++level) add(jitter, "uniform", level, level, "-");
+    for (auto [minLevel, maxLevel] : ranges) {
+      if (jitter && minLevel < 1) continue;
+      for (const char* contrast : contrasts)
+        add(jitter, format("adaptive %d..%d", minLevel, maxLevel), minLevel, maxLevel, contrast);
     }
+  }
   jobs.push_back({bench.variant("aa.mi", "\"cam_i\" \"lamp_i\" \"bars_i\" \"floor_i\"", "\"cam_i\" \"lamp_i\""), "aa_empty",
                   {"-samples", "2", "2"}});
   const std::vector<Measured> measured = bench.renderRounds(jobs);
-  const std::vector<Measured> uniform(measured.begin(), measured.begin() + 4);
-  size_t next = uniform.size();
 
+  bench.summary(format("### Anti-aliasing (`bench/scenes/aa.mi`, %d x %d, box filter; reference: 1024 jittered samples per "
+                       "pixel)\n",
+                       kAaWidth, kAaHeight));
+  bench.summary(format("_The reference is 256 jittered samples a pixel at twice the resolution, averaged 2 x 2; 256 jittered "
+                       "samples at the image's resolution differ from it by RMSE %.5f. Its settings ran in rounds, each once a "
+                       "round, so that the machine's load fell on all of them alike._\n",
+                       difference(check.image, reference.image).rmse));
+  bench.summary("| method | samples | contrast | samples per pixel | render s | RMSE | max error |\n"
+                "| --- | --- | --- | ---: | ---: | ---: | ---: |");
   std::vector<std::string> rows;
-  double uniform16Seconds = 0, uniform16Rmse = 0, bestSpp = -1;
-  for (int level = 0; level <= 3; ++level) {
-    const Measured& m = uniform[size_t(level)];
-    Difference d = difference(m.image, reference.image);
-    const double spp = eyeRays(m.log) / kAaPixels;
-    rows.push_back(format("uniform,%d %d,-,%.2f,%.5f,%.6f,%.5f", level, level, spp, m.renderSeconds, d.rmse, d.maxError));
-    if (level == 2) uniform16Seconds = m.renderSeconds, uniform16Rmse = d.rmse;
-  }
-  bench.summary("### Anti-aliasing (`bench/scenes/aa.mi`, 384 x 288, box filter; reference: 256 samples per pixel)\n");
-  bench.summary("_Its settings ran in rounds, each once a round, so that the machine's load fell on all of them alike._\n");
-  bench.summary("| method | samples | contrast | samples per pixel | render s | RMSE | max error |\n| --- | --- | --- | ---: | ---: | ---: | ---: |");
-  for (const std::string& r : rows) {
-    std::string cells = std::regex_replace(r, std::regex(","), " | ");
-    bench.summary("| " + cells + " |");
-  }
-  double best = -1;
-  std::string bestCurve;
-  for (auto [minLevel, maxLevel] : ranges) {
-    std::vector<Point> curve, bySamples;
-    for (const char* contrast : contrasts) {
-      const Measured& m = measured[next++];
-      Difference d = difference(m.image, reference.image);
-      const double spp = eyeRays(m.log) / kAaPixels;
-      std::string row = format("adaptive %d..%d,%d %d,%s,%.2f,%.5f,%.6f,%.5f", minLevel, maxLevel, minLevel, maxLevel,
-                               contrast, spp, m.renderSeconds, d.rmse, d.maxError);
-      rows.push_back(row);
-      bench.summary("| " + std::regex_replace(row, std::regex(","), " | ") + " |");
-      curve.push_back({m.renderSeconds, d.rmse});
-      bySamples.push_back({spp, d.rmse});
+  // Per jitter: uniform 16 and every adaptive curve, by name.
+  std::map<bool, std::pair<size_t, double>> uniform16;  // its job and RMSE
+  std::map<bool, std::vector<AaCurve>> curves;
+  for (size_t k = 0; k < settings.size(); ++k) {
+    const AaSetting& s = settings[k];
+    AaResult r = measureAa(s, measured[k], reference.image);
+    rows.push_back(r.row);
+    bench.summary("| " + std::regex_replace(r.row, std::regex(","), " | ") + " |");
+    if (s.uniform()) {
+      if (s.minLevel == 2) uniform16[s.jitter] = {k, r.byTime.rmse};
+      continue;
     }
-    double t = whereReaches(curve, uniform16Rmse);
-    if (t > 0 && (best < 0 || t < best))
-      best = t, bestSpp = whereReaches(bySamples, uniform16Rmse), bestCurve = format("adaptive %d..%d", minLevel, maxLevel);
+    auto& named = curves[s.jitter];
+    if (named.empty() || named.back().name != s.name()) named.push_back({s.name(), {}, {}});
+    named.back().byTime.push_back(r.byTime);
+    named.back().bySamples.push_back(r.bySamples);
   }
-  if (best > 0)
-    bench.summary(format("\nAdaptive sampling (%s) reaches the RMSE of uniform 16 samples per pixel (%.5f) in %.3f s "
-                         "against %.3f s: **%.2fx** its time (goal <= 0.4x), with %.1f samples per pixel "
-                         "(%.2fx as many).\n",
-                         bestCurve.c_str(), uniform16Rmse, best, uniform16Seconds, best / uniform16Seconds, bestSpp,
-                         bestSpp / 16));
-  else
-    bench.summary(format("\nNo adaptive setting reached the RMSE of uniform 16 samples per pixel (%.5f).\n", uniform16Rmse));
-  levelOracle(bench, uniform, measured[next], reference, rows);
+  for (bool jitter : {false, true})
+    equalRmseSummary(bench, jitter ? "With `jitter 1`" : "On a regular lattice (the scene as it is)",
+                     measured[uniform16[jitter].first], uniform16[jitter].second, curves[jitter]);
+  const std::vector<Measured> uniform(measured.begin(), measured.begin() + 4);
+  levelOracle(bench, uniform, measured.back(), reference, rows);
   bench.writeCsv("aa", "method,samples,contrast,spp,render_s,rmse,max_error", rows);
 }
 
