@@ -64,6 +64,17 @@ TEST(CommandLine, RenderOverrides) {
   EXPECT_EQ(problem, "-filter takes box, triangle, gauss, mitchell or lanczos, then an optional width and height above 0");
   EXPECT_FALSE(parse({"-contrast", "0.1", "0.1"}, badContrast, problem));
   EXPECT_EQ(problem, "-contrast takes three or four numbers of at least 0: r g b [a]");
+  CommandLine jittered;
+  ASSERT_TRUE(parse({"-jit", "0.5", "a.mi"}, jittered, problem)) << problem;
+  EXPECT_EQ(jittered.jitter, 0.5f);
+  EXPECT_EQ(CommandLine().jitter, -1.0f);  // not given: the options' jitter
+  for (const char* amount : {"2", "nan", "x"}) {
+    CommandLine badJitter;
+    EXPECT_FALSE(parse({"-jitter", amount}, badJitter, problem)) << amount;
+  }
+  CommandLine badJitter;
+  EXPECT_FALSE(parse({"-jitter", "1.5"}, badJitter, problem));
+  EXPECT_EQ(problem, "-jitter takes a number from 0 (samples on the lattice) to 1");
   CommandLine bad;
   EXPECT_FALSE(parse({"-trace_depth", "1", "2"}, bad, problem));
   EXPECT_EQ(problem, "-trace_depth takes three depths: reflection, refraction and their sum");

@@ -201,11 +201,13 @@ TEST(Renderer, LightListsAndLightQueries) {
   }
 }
 
-// -contrast and -filter win over the options: a contrast of 1 refines nothing (only the
-// corners of the 4x4-pixel cells are traced), and a triangle filter blends the pixels beside
-// the edge at x = 8 that the options' box filter keeps apart.
+// -contrast, -jitter and -filter win over the options: a contrast of 1 refines nothing (only
+// the corners of the 4x4-pixel cells are traced), and a triangle filter blends the pixels beside
+// the edge at x = 8 that the options' box filter keeps apart. The edge lies at pixel x
+// 8 + 2 `edgeX`.
 std::vector<float> renderHalfPlane(const std::string& options, const render::RenderOverrides& overrides,
-                                   uint64_t* eyeRays) {
+                                   uint64_t* eyeRays, float edgeX = 0) {
+  const std::string x = std::to_string(edgeX);
   RenderSession session;
   session.renderer.setOverrides(overrides);
   session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
@@ -213,7 +215,8 @@ std::vector<float> renderHalfPlane(const std::string& options, const render::Ren
                    "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16 end camera\n"
                    "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
                    "material \"m\" \"t_const\" (\"value\" 1 1 1 1) end material\n"
-                   "object \"half\" group 0 -9 0 9 -9 0 9 9 0 0 9 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "object \"half\" group " + x + " -9 0 9 -9 0 9 9 0 " + x +
+                   " 9 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
                    "instance \"h\" \"half\" material \"m\" end instance\n"
                    "instgroup \"root\" \"cam_i\" \"h\" end instgroup\n"
                    "render \"root\" \"cam_i\" \"opt\"\n");
@@ -237,6 +240,27 @@ TEST(Renderer, ContrastAndFilterOverridesWinOverTheOptions) {
   EXPECT_FLOAT_EQ(box[(8 * 16 + 7) * 4], 0.0f);
   EXPECT_GT(triangle[(8 * 16 + 7) * 4], 0.0f);
   EXPECT_LT(triangle[(8 * 16 + 7) * 4], 0.5f);
+}
+
+TEST(Renderer, JitterOverrideWinsOverTheOptions) {
+  // The edge at pixel x 8.2: one sample a pixel at the centre always sees pixel 8 covered;
+  // jittered by up to half a pixel, some rows' samples fall left of the edge.
+  std::vector<float> still = renderHalfPlane("samples 0 0", {}, nullptr, 0.1f);
+  std::vector<float> fromOptions = renderHalfPlane("samples 0 0 jitter 1", {}, nullptr, 0.1f);
+  render::RenderOverrides jitter;
+  jitter.jitter = true;
+  jitter.jitterAmount = 1;
+  std::vector<float> fromCommandLine = renderHalfPlane("samples 0 0 jitter 0", jitter, nullptr, 0.1f);
+  int uncovered = 0;
+  for (int y = 0; y < 16; ++y) {
+    EXPECT_EQ(still[(size_t(y) * 16 + 8) * 4], 1.0f) << y;
+    uncovered += fromOptions[(size_t(y) * 16 + 8) * 4] == 0.0f;
+  }
+  EXPECT_GT(uncovered, 0);
+  EXPECT_LT(uncovered, 16);
+  EXPECT_EQ(fromCommandLine, fromOptions);
+  jitter.jitterAmount = 0;
+  EXPECT_EQ(renderHalfPlane("samples 0 0 jitter 1", jitter, nullptr, 0.1f), still);
 }
 
 // The `z` output: depth along the view axis, so a plane facing a perspective camera 5 units

@@ -135,9 +135,11 @@ AaResult measureAa(const AaSetting& s, const Measured& m, const std::string& ref
 // The reference: 256 jittered samples a pixel (sandray's most) at twice the resolution,
 // averaged 2 x 2, which is 1024 a pixel through the scene's one-pixel box filter. Its own
 // error is shown by `check`, 256 jittered samples at the image's resolution, against it.
-Measured aaReference(BenchContext& bench, const std::string& jitteredScene) {
-  Measured fine = bench.render(jitteredScene, "aa_reference_2x",
-                               {"-samples", "4", "4", "-resolution", std::to_string(2 * kAaWidth), std::to_string(2 * kAaHeight)}, 1);
+Measured aaReference(BenchContext& bench, const std::string& scene) {
+  Measured fine = bench.render(scene, "aa_reference_2x",
+                               {"-samples", "4", "4", "-jitter", "1", "-resolution", std::to_string(2 * kAaWidth),
+                                std::to_string(2 * kAaHeight)},
+                               1);
   std::string error;
   Image image = readImage(fine.image, &error);
   if (image.empty()) throw std::runtime_error(fine.image + ": " + error);
@@ -170,9 +172,8 @@ void equalRmseSummary(BenchContext& bench, const std::string& what, const Measur
 
 void antiAliasing(BenchContext& bench) {
   const std::string scene = bench.scene("aa.mi");
-  const std::string jittered = bench.variant("aa.mi", "samples 0 0", "samples 0 0\n    jitter 1");
-  const Measured reference = aaReference(bench, jittered);
-  const Measured check = bench.render(jittered, "aa_reference_check", {"-samples", "4", "4"}, 1);
+  const Measured reference = aaReference(bench, scene);
+  const Measured check = bench.render(scene, "aa_reference_check", {"-samples", "4", "4", "-jitter", "1"}, 1);
 
   // Every setting in rounds: adaptive sampling's time is compared with uniform sampling's.
   // Level 3 refines edges past uniform 16's accuracy; level 2 stops where it does. The scene
@@ -186,8 +187,9 @@ void antiAliasing(BenchContext& bench) {
     const std::string mn = std::to_string(minLevel), mx = std::to_string(maxLevel);
     std::vector<std::string> args{"-samples", mn, mx};
     if (contrast != "-") args.insert(args.end(), {"-contrast", contrast, contrast, contrast, contrast});
+    if (jitter) args.insert(args.end(), {"-jitter", "1"});
     settings.push_back({method, jitter, minLevel, maxLevel, contrast});
-    jobs.push_back({jitter ? jittered : scene, "aa_" + std::string(jitter ? "j" : "") + mn + "_" + mx + "_" + contrast, args});
+    jobs.push_back({scene, "aa_" + std::string(jitter ? "j" : "") + mn + "_" + mx + "_" + contrast, args});
   };
   for (bool jitter : {false, true}) {
     for (int level = 0; level <= 3; ++level) add(jitter, "uniform", level, level, "-");

@@ -94,6 +94,7 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
       ("resolution", new UpTo<int>(&out.resolution, 2), "image width and height, over the camera's")
       ("samples", new UpTo<int>(&out.samples, 2), "minimum and maximum sampling level, over the options'")
       ("contrast", new UpTo<std::string>(&contrastTokens, 4), "the contrast r g b [a] that adaptive sampling refines at, over the options'")
+      ("jitter", po::value<float>(&out.jitter), "move each sample by up to this share (0 to 1) of the finest sample spacing, over the options'")
       ("filter", new UpTo<std::string>(&out.filter, 3), "the pixel filter: box, triangle, gauss, mitchell or lanczos [width [height]]")
       ("trace_depth", new UpTo<int>(&out.traceDepth, 3), "reflection, refraction and sum trace depth")
       ("file_name", po::value<std::string>(&out.outputPath), "write the image here instead of the camera's outputs")
@@ -118,12 +119,13 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
   int style = po::command_line_style::allow_long_disguise | po::command_line_style::allow_guessing |
               po::command_line_style::long_allow_next | po::command_line_style::allow_long |
               po::command_line_style::long_allow_adjacent;
-  bool taskSizeGiven = false;
+  bool taskSizeGiven = false, jitterGiven = false;
   try {
     po::variables_map vm;
     po::store(po::command_line_parser(argc, argv).options(all).positional(positional).style(style).run(), vm);
     po::notify(vm);
     taskSizeGiven = vm.count("task_size") > 0;
+    jitterGiven = vm.count("jitter") > 0;
   } catch (const po::ambiguous_option& e) {
     std::string list;
     for (const std::string& a : e.alternatives()) list += (list.empty() ? "-" : ", -") + a;
@@ -162,6 +164,10 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
   if (!contrastTokens.empty() &&
       (out.contrast.size() < 3 || std::any_of(out.contrast.begin(), out.contrast.end(), [](float c) { return !(c >= 0); }))) {
     problem = "-contrast takes three or four numbers of at least 0: r g b [a]";
+    return false;
+  }
+  if (jitterGiven && !(out.jitter >= 0 && out.jitter <= 1)) {
+    problem = "-jitter takes a number from 0 (samples on the lattice) to 1";
     return false;
   }
   if (!out.filter.empty()) {

@@ -16,6 +16,7 @@ struct CommandLine {
   int threads = 0;  // -threads: render threads, 0 = every core
   std::vector<int> resolution, samples, traceDepth;  // -resolution x y, -samples min max, -trace_depth r r s
   std::vector<float> contrast;                       // -contrast r g b [a]
+  float jitter = -1;                                 // -jitter j, 0..1; -1: the options'
   std::vector<std::string> filter;                   // -filter type [width [height]]
   std::string outputPath, outputType;              // -o / -file_name, -file_type
   std::string sandbox = "untrusted";  // -sandbox off|untrusted|all

@@ -70,6 +70,10 @@ int main(int argc, char** argv) {
       overrides.contrast = true;
       for (size_t k = 0; k < 4; ++k) overrides.contrastValues[k] = k < cl.contrast.size() ? cl.contrast[k] : 0.1f;
     }
+    if (cl.jitter >= 0) {
+      overrides.jitter = true;
+      overrides.jitterAmount = cl.jitter;
+    }
     if (!cl.filter.empty()) {
       overrides.filterName = cl.filter[0];
       if (cl.filter.size() > 1) overrides.filterWidth = overrides.filterHeight = std::stof(cl.filter[1]);

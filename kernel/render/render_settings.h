@@ -50,6 +50,8 @@ struct ViewOverrides {
   int minSamples = 0, maxSamples = 0;
   bool contrast = false;                 // -contrast r g b [a] (a missing alpha is mental ray's 0.1)
   float contrastValues[4] = {0, 0, 0, 0};
+  bool jitter = false;                   // -jitter j
+  float jitterAmount = 0;
   bool traceDepth = false;               // -trace_depth reflect refract sum
   int reflectionDepth = 0, refractionDepth = 0, traceDepthSum = 0;
 };

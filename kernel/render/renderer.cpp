@@ -228,6 +228,7 @@ bool Renderer::setUpView(const db::StoredElement& cameraInstance, const db::Stor
   if (overrides_.contrast)
     opt->contrast = miColor{overrides_.contrastValues[0], overrides_.contrastValues[1], overrides_.contrastValues[2],
                             overrides_.contrastValues[3]};
+  if (overrides_.jitter) opt->jitter = overrides_.jitterAmount;
   if (overrides_.traceDepth) {
     opt->reflection_depth = overrides_.reflectionDepth;
     opt->refraction_depth = overrides_.refractionDepth;
