@@ -74,6 +74,45 @@ TEST(ImageSampler, DepthIsTheNearestSampleOfThePixel) {
   for (int x = 0; x < kSize; ++x) ASSERT_FLOAT_EQ(depth[size_t(5) * kSize + x], 1 + x + 0.125f) << x;
 }
 
+// Where a cell's corners partly hit and partly miss, the points filled between them take the
+// hitting corners' depth, never a blend of an object's depth with the 0 of nothing: every
+// pixel's depth is the object's (10) or none.
+TEST(ImageSampler, DepthBesideASilhouetteIsTheObjectsOrNone) {
+  class HalfPlane final : public SampleSource {
+   public:
+    bool sample(float x, float, float values[]) override {
+      if (x >= 10.3f) return false;
+      values[0] = values[1] = values[2] = 0.5f;
+      values[3] = 1;
+      values[4] = 10;
+      return true;
+    }
+  };
+  struct Case {
+    int minLevel, maxLevel;
+    float contrast;
+  };
+  for (Case c : {Case{-2, -1, 0.1f}, Case{-3, -1, 1}, Case{-2, 0, 1}, Case{-1, 1, 1}}) {
+    SCOPED_TRACE(::testing::Message() << "samples " << c.minLevel << " " << c.maxLevel << ", contrast " << c.contrast);
+    SamplingSettings s = settings(c.minLevel, c.maxLevel);
+    std::fill_n(s.contrast, 4, c.contrast);
+    std::vector<float> pixels(size_t(kSize) * kSize * 4), depth(size_t(kSize) * kSize, -1.0f);
+    HalfPlane source;
+    sampleImage(s, source, pixels.data(), depth.data(), kSize, nullptr);
+    for (int y = 0; y < kSize; ++y)
+      for (int x = 0; x < kSize; ++x) {
+        const float z = depth[size_t(y) * kSize + x];
+        ASSERT_TRUE(z == 0 || z == 10) << x << "," << y << ": " << z;
+        if (x <= 9) {
+          ASSERT_EQ(z, 10) << x << "," << y;  // covered
+        }
+        if (x >= 20) {
+          ASSERT_EQ(z, 0) << x << "," << y;  // a whole min cell and more away
+        }
+      }
+  }
+}
+
 // A filter narrower than the lattice spacing reads no neighbours, yet the pixels' own points
 // and the band edges must stay until they are used: a tall image crosses many bands.
 TEST(ImageSampler, NarrowFiltersOnTallImagesKeepTheRowsTheyNeed) {
@@ -305,12 +344,16 @@ TEST(ImageSampler, PixelsFilteredFromCornersEqualPixelsFilteredFromPoints) {
     const char* filter;
     float contrast;
     int x0, y0, x1, y1;
+    float filterSize = 0;  // 0: the filter's default
   };
   const Case cases[] = {{1, 3, "box", 0.2f, 0, 0, kSize, kSize},   {0, 2, "box", 0.1f, 0, 0, kSize, kSize},
                         {0, 3, "box", 0.05f, 2, 1, 31, 27},         {1, 2, "box", 100, 0, 0, kSize, kSize},
                         {0, 1, "triangle", 0.1f, 0, 0, kSize, kSize}, {-1, 2, "box", 0.1f, 0, 0, kSize, kSize},
                         {-2, 1, "box", 0.05f, 3, 5, 29, 30},          {-3, -1, "box", 0.1f, 1, 2, 31, 27},
-                        {-2, 0, "box", 0.1f, 0, 0, kSize, kSize}};
+                        {-2, 0, "box", 0.1f, 0, 0, kSize, kSize},
+                        // Taps on the filter's zeros: the weights sum to nothing, and both paths
+                        // must then keep the pixel's own point.
+                        {0, 1, "lanczos", 0.1f, 0, 0, kSize, kSize, 1}, {-1, 1, "lanczos", 0.1f, 0, 0, kSize, kSize, 1}};
   // The rings split most cells; the edge over a gentle ramp leaves most of them whole, and
   // their corners unequal.
   auto edgeOnARamp = [](float x, float y) { return 0.5f * edge(x, y) + 0.003f * x + 0.002f * y; };
@@ -320,6 +363,7 @@ TEST(ImageSampler, PixelsFilteredFromCornersEqualPixelsFilteredFromPoints) {
                                       << (image == ringsAndEdge ? ", rings and the edge" : ", the edge on a ramp"));
     SamplingSettings s = settings(c.minLevel, c.maxLevel);
     s.filter = PixelFilter::named(c.filter, nullptr);
+    if (c.filterSize > 0) s.filter.width = s.filter.height = c.filterSize;
     std::fill_n(s.contrast, 4, c.contrast);
     s.x0 = c.x0, s.y0 = c.y0, s.x1 = c.x1, s.y1 = c.y1;
     std::vector<float> fromPoints(size_t(kSize) * kSize * 4, -1.0f), fromCorners(fromPoints), depth(size_t(kSize) * kSize);

@@ -143,8 +143,18 @@ class AdaptiveSampler : private LatticeLayout {
   static constexpr int kFilterChunk = 16;
 
   AdaptiveSampler(const SamplingSettings& s, SampleSource& source) : LatticeLayout(s), source_(source), lattice_(nx_) {
-    cornerWeights(tapsX_, firstTapX_, cornerWeightsX_);
-    cornerWeights(tapsY_, firstTapY_, cornerWeightsY_);
+    // filterRow keeps a pixel's own point where the taps' products sum to nothing; so must the
+    // corners, or writing a depth image would change the colours (lanczos 1 1 at level 1,
+    // whose taps fall on its zeros). The same sum as filterRow's, for a pixel inside the window.
+    double sumX = 0, sumY = 0, products = 0;
+    for (float t : tapsX_) sumX += t;
+    for (float t : tapsY_) sumY += t;
+    for (float ty : tapsY_)
+      for (float tx : tapsX_) products += double(ty * tx);
+    if (std::fabs(products) > 1e-12) {
+      cornerWeights(tapsX_, firstTapX_, sumX, cornerWeightsX_);
+      cornerWeights(tapsY_, firstTapY_, sumY, cornerWeightsY_);
+    }
   }
 
   uint64_t run(float* pixels, float* depth, int imageWidth, ProgressBar* progress) {
@@ -435,12 +445,9 @@ class AdaptiveSampler : private LatticeLayout {
   int firstCorner(int pixel) const { return (pixel * side_) & -cell_; }
 
   // For each phase, the taps' weights folded onto the cell corners from firstCorner on,
-  // normalised; empty when they sum to nothing.
-  void cornerWeights(const std::vector<float>& taps, int firstTap, std::vector<std::vector<double>>& weights) const {
+  // divided by `sum`, the taps' sum.
+  void cornerWeights(const std::vector<float>& taps, int firstTap, double sum, std::vector<std::vector<double>>& weights) const {
     weights.assign(size_t(phases()), {});
-    double sum = 0;
-    for (float t : taps) sum += t;
-    if (std::fabs(sum) <= 1e-12) return weights.clear();
     for (int phase = 0; phase < phases(); ++phase) {
       const int offset = phase * side_ % cell_;  // from the pixel's first corner to its first point
       std::vector<double>& w = weights[size_t(phase)];
@@ -517,6 +524,12 @@ class AdaptiveSampler : private LatticeLayout {
     std::copy_n(lattice_.color(i0, j0 + s), kSampleValues, c01);
     std::copy_n(lattice_.color(i0 + s, j0 + s), kSampleValues, c11);
     const float step = 1.0f / float(s);  // exact: s is a power of two
+    // A depth of 0 is a miss, not a distance: where some corners hit and some miss, a point's
+    // depth is the bilinear mean of the hitting corners' alone (the interpolated depth over
+    // the interpolated share of hits), never a depth between an object and nothing.
+    constexpr int kDepth = kSampleValues - 1;
+    const int hits = (c00[kDepth] > 0) + (c10[kDepth] > 0) + (c01[kDepth] > 0) + (c11[kDepth] > 0);
+    const bool silhouette = hits > 0 && hits < 4;
     // Bilinear, as a lerp along each row between the cell's edges: a quarter of the arithmetic of
     // four weights a point (`samples 1 3` at 1536 x 1152: 1.170 s to 1.131 s, nothing split
     // 0.736 s to 0.684 s, medians of 5 alternating).
@@ -527,12 +540,21 @@ class AdaptiveSampler : private LatticeLayout {
         left[k] = (1 - u) * c00[k] + u * c01[k];
         slope[k] = (1 - u) * c10[k] + u * c11[k] - left[k];
       }
+      float hitLeft = 1, hitSlope = 0;  // the share of hits, lerped like the values
+      if (silhouette) {
+        hitLeft = (1 - u) * (c00[kDepth] > 0) + u * (c01[kDepth] > 0);
+        hitSlope = (1 - u) * (c10[kDepth] > 0) + u * (c11[kDepth] > 0) - hitLeft;
+      }
       uint8_t* states = &lattice_.state(i0, j);
       float* c = lattice_.color(i0, j);
       for (int i = 0; i <= s; ++i, c += kSampleValues) {
         if (states[i] == kTraced || (states[i] != kEmpty && states[i] <= mark)) continue;
         const float t = float(i) * step;
         for (int k = 0; k < kSampleValues; ++k) c[k] = left[k] + t * slope[k];
+        if (silhouette) {
+          const float hitShare = hitLeft + t * hitSlope;
+          c[kDepth] = hitShare > 0 ? c[kDepth] / hitShare : 0.0f;
+        }
         states[i] = mark;
       }
     }

@@ -17,7 +17,9 @@
 // time, plus the filter's reach, so memory grows with the width, not the image.
 //
 // Each sample also carries a depth (0: nothing hit). A pixel's depth is the nearest of
-// its own samples, unfiltered, as mental ray's depth buffer keeps the frontmost object.
+// its own lattice points, unfiltered, as mental ray's depth buffer keeps the frontmost object.
+// A point filled between the corners of an unsplit cell takes their interpolated depth, and
+// where only some corners hit, the hitting corners' alone: never a blend with a miss.
 #pragma once
 
 #include <cstdint>
