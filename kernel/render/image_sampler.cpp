@@ -170,8 +170,9 @@ class AdaptiveSampler : private LatticeLayout {
     const size_t rowBytes = size_t(nx_) * (kSampleValues * sizeof(float) + 1);
     const int rows = std::min(int(std::clamp<size_t>(kBandBytes / rowBytes, 64, 512)), std::max(64, (windowY_ + 7) / 8));
     int band = std::max(8, (rows + cell_ - 1) / cell_);
-    // However wide the window and coarse the cells, a band's lattice stays near kMaxBandBytes
-    // (two rows of cells at least): `samples -6 4` at 1920 x 1080 took 5.9 GB without this.
+    // A band's lattice stays near kMaxBandBytes, but holds two rows of cells at least, which
+    // can take more: `samples -6 4` at 1920 x 1080 took 5.9 GB without this, and at 4096 wide
+    // takes 2.8 GB with it (docs/language.md).
     constexpr size_t kMaxBandBytes = size_t(2) << 30;
     band = std::max(2, std::min(band, int(std::min<size_t>(kMaxBandBytes / (rowBytes * size_t(cell_)), 1 << 20))));
     band += band & 1;
