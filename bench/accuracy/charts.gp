@@ -82,10 +82,12 @@ plot dir.'/sandbox.csv' using 3:(keep(6, 'triangles')) title 'total wall time' l
      '' using 3:(keep(9, 'triangles')) title 'render phase' lw 2
 set xlabel 'rows of a band (-task_size n: n x n pixels), 1280 x 720'
 set xrange [0.7:200]
+set key top left  # the tallest bands cost most: their points are top right
 plot dir.'/sandbox.csv' using 10:(keep(6, 'band rows')) title 'total wall time' lw 2, \
      '' using 10:(keep(9, 'band rows')) title 'render phase' lw 2
 unset multiplot
 set xrange [*:*]
+set key top right
 
 # 6. Scaling: time against triangles, instances and what the scene does not use.
 set output dir.'/scaling.png'
