@@ -421,6 +421,24 @@ TEST(ImageSampler, OnlyTheWindowIsRendered) {
       ASSERT_EQ(im[(y * kSize + x) * 4], (y == 20 && x >= 4 && x < 10) ? 2.0f : -1.0f) << x << "," << y;
 }
 
+// A window's jittered samples are those the whole image takes at the same places, so with
+// uniform sampling and the box filter its pixels are the whole image's.
+TEST(ImageSampler, AWindowJittersItsSamplesAsTheWholeImageDoes) {
+  for (int level : {0, 1, 2}) {
+    SCOPED_TRACE(::testing::Message() << "samples " << level << " " << level);
+    SamplingSettings s = settings(level, level);
+    s.jitter = 1;
+    FunctionSource a(ringsAndEdge), b(ringsAndEdge);
+    std::vector<float> whole = render(s, a);
+    s.x0 = 5, s.y0 = 3, s.x1 = 20, s.y1 = 17;
+    std::vector<float> window = render(s, b);
+    for (int y = s.y0; y < s.y1; ++y)
+      for (int x = s.x0; x < s.x1; ++x)
+        for (int k = 0; k < 4; ++k)
+          ASSERT_EQ(window[(size_t(y) * kSize + x) * 4 + k], whole[(size_t(y) * kSize + x) * 4 + k]) << x << "," << y;
+  }
+}
+
 // A pixel is the filter-weighted mean of the samples within the filter's reach, cut off at
 // the window's edges: summed here point by point in two dimensions, against the sampler's
 // two passes (along rows, then down columns) for filters wider than a pixel.

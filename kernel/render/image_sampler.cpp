@@ -265,8 +265,11 @@ class AdaptiveSampler : private LatticeLayout {
       state = kTraced;  // also keeps a point listed twice from being traced twice
       float x = settings_.x0 + (i + 0.5f) * spacing_, y = settings_.y0 + (j + 0.5f) * spacing_;
       if (jitterScale > 0) {
-        x += (sampleRandom(i, j, 0, 0) - 0.5f) * jitterScale;
-        y += (sampleRandom(i, j, 0, 1) - 0.5f) * jitterScale;
+        // Keyed by the point's place in the whole image's lattice, not the window's, so that a
+        // window renders the samples the whole image would.
+        const int gi = i + settings_.x0 * side_, gj = j + settings_.y0 * side_;
+        x += (sampleRandom(gi, gj, 0, 0) - 0.5f) * jitterScale;
+        y += (sampleRandom(gi, gj, 0, 1) - 0.5f) * jitterScale;
       }
       append(todo, i, j);
       append(xy, x, y);
