@@ -317,12 +317,14 @@ TEST(BaseShaders, PhotometricLightFollowsItsProfile) {
 
 // An 8 x 8 orthographic view down onto z = 0 of what `scene` adds, the base library read
 // (and the test shaders on the paths, for scenes that link them).
-std::vector<float> renderDown(const std::string& scene, const std::string& camera = "") {
+std::vector<float> renderDown(const std::string& scene, const std::string& camera = "",
+                              const std::vector<std::string>& texturePaths = {}) {
   SessionOptions o;
   o.libraryPaths = {kBaseDir, SANDRAY_TEST_SHADER_DIR};
   o.includePaths = {kBaseSource, SANDRAY_TEST_SHADER_SOURCE};
   SceneRun run(o);
   render::Renderer renderer(run.session->shaders());
+  renderer.setTexturePaths(texturePaths);
   run.session->builder().setRenderHandler(&renderer);
   run.text("link \"base.so\"\n$include \"base.mi\"\n"
            "options \"opt\" samples 0 0 end options\n"
@@ -705,6 +707,27 @@ TEST(BaseShaders, PolkadotsAndPolkaspheres) {
         EXPECT_FLOAT_EQ(at(im, x, y)[0], inside ? 1.0f : 0.0f) << shader << " " << x << "," << y;
       }
   }
+}
+
+// A texture named relatively is found along the texture path (-texture_path), in its order,
+// before the working folder: the same image as from its absolute name.
+TEST(BaseShaders, RelativeTextureNamesAreFoundAlongTheTexturePath) {
+  const std::vector<float> texels = {1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1, 1, 1, 1, 1};
+  std::string error;
+  const std::string file = writeTexture("texture_path", texels, error);
+  ASSERT_FALSE(file.empty()) << error;
+  const std::string folder = file.substr(0, file.rfind('/')), name = file.substr(file.rfind('/') + 1);
+  auto scene = [](const std::string& texture) {
+    return "color texture \"t\" \"" + texture + "\"\n"
+           "shader \"coords\" \"mib_texture_vector\" (\"select\" 0)\n"
+           "material \"m\" \"mib_texture_lookup\" (\"tex\" \"t\", \"coord\" = \"coords\") end material\n"
+           "instance \"i\" \"uv\" material \"m\" end instance\n"
+           "instgroup \"root\" \"cam_i\" \"i\" end instgroup\nrender \"root\" \"cam_i\" \"opt\"\n";
+  };
+  const std::vector<float> absolute = renderDown(scene(file));
+  EXPECT_GT(at(absolute, 2, 2)[3], 0.5f);  // the texture is seen
+  EXPECT_EQ(renderDown(scene(name), "", {"/nonexistent", folder}), absolute);
+  std::remove(file.c_str());
 }
 
 // An image at texture space 0: the texels of a 2 x 2 image inside [0, 1), nothing outside;

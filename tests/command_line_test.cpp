@@ -80,6 +80,16 @@ TEST(CommandLine, RenderOverrides) {
   EXPECT_EQ(problem, "-trace_depth takes three depths: reflection, refraction and their sum");
 }
 
+TEST(CommandLine, TexturePathsSplitAtColonsInOrder) {
+  CommandLine cl;
+  std::string problem;
+  ASSERT_TRUE(parse({"-texture_path", "/a:/b::/c", "-texture", "rel/d", "x.mi"}, cl, problem)) << problem;
+  EXPECT_EQ(cl.texturePaths, (std::vector<std::string>{"/a", "/b", "/c", "rel/d"}));
+  EXPECT_EQ(cl.files, (std::vector<std::string>{"x.mi"}));
+  CommandLine missing;
+  EXPECT_FALSE(parse({"-texture_path"}, missing, problem));
+}
+
 TEST(CommandLine, VerboseOnOffAndShortV) {
   CommandLine a, b, c;
   std::string problem;

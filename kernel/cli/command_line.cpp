@@ -82,7 +82,7 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
       "Reads .mi scene files (stdin when none is given) and runs their commands.\n"
       "Options may be abbreviated to any unambiguous prefix (-verb 5).\n\noptions");
   std::string verbose;
-  std::vector<std::string> includeLong, libraryLong, contrastTokens;
+  std::vector<std::string> includeLong, libraryLong, contrastTokens, texturePathLists;
   desc.add_options()
       ("verbose", po::value<std::string>(&verbose), "message level: on (5), off (2) or 0..7; overrides the scene")
       ("v", po::value<std::string>(&verbose), "same as -verbose")
@@ -90,6 +90,7 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
       ("include_path", po::value<std::vector<std::string>>(&includeLong)->composing(), "same as -I")
       ("L", po::value<std::vector<std::string>>(&out.libraryPaths)->composing(), "add a folder where `link` looks for shader libraries")
       ("library_path", po::value<std::vector<std::string>>(&libraryLong)->composing(), "same as -L")
+      ("texture_path", po::value<std::vector<std::string>>(&texturePathLists)->composing(), "folders, separated by colons, where texture files with relative names are looked for first")
       ("echo", po::value<std::string>(&out.echoFile), "write the scene back as canonical .mi to this file (- for stdout)")
       ("resolution", new UpTo<int>(&out.resolution, 2), "image width and height, over the camera's")
       ("samples", new UpTo<int>(&out.samples, 2), "minimum and maximum sampling level, over the options'")
@@ -146,6 +147,12 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
     inArgumentOrder(out.files, argc, argv);
   }
   out.includePaths.insert(out.includePaths.end(), includeLong.begin(), includeLong.end());
+  for (const std::string& list : texturePathLists)
+    for (size_t from = 0; from <= list.size();) {
+      const size_t colon = std::min(list.find(':', from), list.size());
+      if (colon > from) out.texturePaths.push_back(list.substr(from, colon - from));
+      from = colon + 1;
+    }
   out.libraryPaths.insert(out.libraryPaths.end(), libraryLong.begin(), libraryLong.end());
   for (const std::string& f : out.files) {
     if (f.size() > 1 && f[0] == '-') {

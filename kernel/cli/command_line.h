@@ -11,6 +11,7 @@ struct CommandLine {
   int verbosity = -1;
   std::vector<std::string> includePaths;
   std::vector<std::string> libraryPaths;
+  std::vector<std::string> texturePaths;  // -texture_path a:b (may be given again)
   std::string echoFile;
   bool allowSystem = false;
   int threads = 0;  // -threads: render threads, 0 = every core

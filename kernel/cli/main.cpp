@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
     Session session(sink, options);
     render::Renderer renderer(session.shaders());
     renderer.setThreads(cl.threads);
+    renderer.setTexturePaths(cl.texturePaths);
     sandbox::SandboxSettings sandboxSettings;
     sandboxSettings.jobTimeoutSeconds = cl.sandboxTimeout;
     sandboxSettings.memoryBytes = uint64_t(cl.sandboxMemory) << 20;

@@ -69,6 +69,9 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
 
   // Render threads; 0 (the default) uses every core. Images do not depend on it.
   void setThreads(int threads) { threads_ = threads; }
+  // Folders where a texture file with a relative name is looked for, in order, before the
+  // working folder and the folder of the scene file that names it (-texture_path).
+  void setTexturePaths(std::vector<std::string> folders) { texturePaths_ = std::move(folders); }
   // When set, a render that reaches a shader of a sandboxed library is shaded by the
   // engine's worker processes; otherwise (and without an engine) in this process.
   void setSandbox(SandboxEngine* engine) { sandbox_ = engine; }
@@ -219,6 +222,7 @@ class Renderer final : public RenderHandler, private plugins::RenderServices, pr
   RenderStatistics stats_;
   std::chrono::steady_clock::time_point lastRenderEnd_ = std::chrono::steady_clock::now();
   int threads_ = 0;
+  std::vector<std::string> texturePaths_;
   RenderOverrides overrides_;
   Messages* messages_ = nullptr;
   TextureCache textures_;
