@@ -64,6 +64,16 @@ TEST(CommandLine, RenderOverrides) {
   EXPECT_EQ(problem, "-filter takes box, triangle, gauss, mitchell or lanczos, then an optional width and height above 0");
   EXPECT_FALSE(parse({"-contrast", "0.1", "0.1"}, badContrast, problem));
   EXPECT_EQ(problem, "-contrast takes three or four numbers of at least 0: r g b [a]");
+  CommandLine windowed;
+  ASSERT_TRUE(parse({"-window", "2", "3", "10", "12", "a.mi"}, windowed, problem)) << problem;
+  EXPECT_EQ(windowed.window, (std::vector<int>{2, 3, 10, 12}));
+  EXPECT_EQ(windowed.files, (std::vector<std::string>{"a.mi"}));
+  for (std::initializer_list<const char*> bad : {std::initializer_list<const char*>{"-window", "5", "0", "5", "4"},
+                                                 {"-window", "1", "2", "3"}, {"-window", "-1", "0", "4", "4"}}) {
+    CommandLine badWindow;
+    EXPECT_FALSE(parse(bad, badWindow, problem));
+    EXPECT_EQ(problem, "-window takes xl yl xh yh: pixels from xl, yl (at least 0) up to but not including xh, yh");
+  }
   CommandLine jittered;
   ASSERT_TRUE(parse({"-jit", "0.5", "a.mi"}, jittered, problem)) << problem;
   EXPECT_EQ(jittered.jitter, 0.5f);

@@ -242,6 +242,28 @@ TEST(Renderer, ContrastAndFilterOverridesWinOverTheOptions) {
   EXPECT_LT(triangle[(8 * 16 + 7) * 4], 0.5f);
 }
 
+// -window renders only its pixels, and those as the whole image has them.
+TEST(Renderer, WindowOverrideRendersOnlyItsPixels) {
+  const std::vector<float> whole = renderHalfPlane("samples 0 1", {}, nullptr, 0.1f);
+  render::RenderOverrides window;
+  window.window = true;
+  window.windowXl = 5, window.windowYl = 3, window.windowXh = 12, window.windowYh = 40;  // past the image: cut at 16
+  const std::vector<float> part = renderHalfPlane("samples 0 1", window, nullptr, 0.1f);
+  int inside = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x)
+      for (int k = 0; k < 4; ++k) {
+        const size_t i = (size_t(y) * 16 + x) * 4 + k;
+        if (x >= 5 && x < 12 && y >= 3) {
+          ASSERT_EQ(part[i], whole[i]) << x << "," << y;
+          inside += k == 3 && part[i] > 0;
+        } else {
+          ASSERT_EQ(part[i], 0.0f) << x << "," << y;
+        }
+      }
+  EXPECT_GT(inside, 0);
+}
+
 TEST(Renderer, JitterOverrideWinsOverTheOptions) {
   // The edge at pixel x 8.2: one sample a pixel at the centre always sees pixel 8 covered;
   // jittered by up to half a pixel, some rows' samples fall left of the edge.

@@ -93,6 +93,7 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
       ("texture_path", po::value<std::vector<std::string>>(&texturePathLists)->composing(), "folders, separated by colons, where texture files with relative names are looked for first")
       ("echo", po::value<std::string>(&out.echoFile), "write the scene back as canonical .mi to this file (- for stdout)")
       ("resolution", new UpTo<int>(&out.resolution, 2), "image width and height, over the camera's")
+      ("window", new UpTo<int>(&out.window, 4), "render only pixels xl..xh-1, yl..yh-1 of the image (xl yl xh yh), over the camera's window")
       ("samples", new UpTo<int>(&out.samples, 2), "minimum and maximum sampling level, over the options'")
       ("contrast", new UpTo<std::string>(&contrastTokens, 4), "the contrast r g b [a] that adaptive sampling refines at, over the options'")
       ("jitter", po::value<float>(&out.jitter), "move each sample by up to this share (0 to 1) of the finest sample spacing, over the options'")
@@ -162,6 +163,11 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
   }
   if (!out.resolution.empty() && (out.resolution.size() != 2 || out.resolution[0] < 1 || out.resolution[1] < 1)) {
     problem = "-resolution takes a width and a height of at least 1";
+    return false;
+  }
+  if (!out.window.empty() && (out.window.size() != 4 || out.window[0] < 0 || out.window[1] < 0 ||
+                              out.window[2] <= out.window[0] || out.window[3] <= out.window[1])) {
+    problem = "-window takes xl yl xh yh: pixels from xl, yl (at least 0) up to but not including xh, yh";
     return false;
   }
   if (!out.samples.empty() && out.samples.size() != 2) {

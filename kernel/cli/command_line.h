@@ -16,6 +16,7 @@ struct CommandLine {
   bool allowSystem = false;
   int threads = 0;  // -threads: render threads, 0 = every core
   std::vector<int> resolution, samples, traceDepth;  // -resolution x y, -samples min max, -trace_depth r r s
+  std::vector<int> window;                           // -window xl yl xh yh
   std::vector<float> contrast;                       // -contrast r g b [a]
   float jitter = -1;                                 // -jitter j, 0..1; -1: the options'
   std::vector<std::string> filter;                   // -filter type [width [height]]

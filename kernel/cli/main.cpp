@@ -62,6 +62,13 @@ int main(int argc, char** argv) {
       overrides.xResolution = cl.resolution[0];
       overrides.yResolution = cl.resolution[1];
     }
+    if (cl.window.size() == 4) {
+      overrides.window = true;
+      overrides.windowXl = cl.window[0];
+      overrides.windowYl = cl.window[1];
+      overrides.windowXh = cl.window[2];
+      overrides.windowYh = cl.window[3];
+    }
     if (cl.samples.size() == 2) {
       overrides.samples = true;
       overrides.minSamples = cl.samples[0];

@@ -46,6 +46,8 @@ inline void addShadingCounts(RenderStatistics& to, const RenderStatistics& from)
 // sandbox worker receives it as it is, in shared memory.
 struct ViewOverrides {
   int xResolution = 0, yResolution = 0;  // -resolution
+  bool window = false;                   // -window xl yl xh yh
+  int windowXl = 0, windowYl = 0, windowXh = 0, windowYh = 0;
   bool samples = false;                  // -samples min max
   int minSamples = 0, maxSamples = 0;
   bool contrast = false;                 // -contrast r g b [a] (a missing alpha is mental ray's 0.1)

@@ -255,6 +255,12 @@ bool Renderer::setUpView(const db::StoredElement& cameraInstance, const db::Stor
     cs.windowXh = cs.xResolution;
     cs.windowYh = cs.yResolution;
   }
+  if (overrides_.window) {
+    cs.windowXl = std::min(overrides_.windowXl, cs.xResolution);
+    cs.windowYl = std::min(overrides_.windowYl, cs.yResolution);
+    cs.windowXh = std::min(overrides_.windowXh, cs.xResolution);
+    cs.windowYh = std::min(overrides_.windowYh, cs.yResolution);
+  }
   cs.clipNear = cam->clip.min;
   cs.clipFar = cam->clip.max;
   if (const mi::Statement* t = find(cameraInstance.element, "transform"))
