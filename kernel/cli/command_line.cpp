@@ -93,7 +93,7 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
       ("texture_path", po::value<std::vector<std::string>>(&texturePathLists)->composing(), "folders, separated by colons, where texture files with relative names are looked for first")
       ("echo", po::value<std::string>(&out.echoFile), "write the scene back as canonical .mi to this file (- for stdout)")
       ("resolution", new UpTo<int>(&out.resolution, 2), "image width and height, over the camera's")
-      ("window", new UpTo<int>(&out.window, 4), "render only pixels xl..xh-1, yl..yh-1 of the image (xl yl xh yh), over the camera's window")
+      ("window", new UpTo<int>(&out.window, 4), "render only pixels xl..xh-1, yl..yh-1 of the image (xl yl xh yh, from the lower left), over the camera's window")
       ("samples", new UpTo<int>(&out.samples, 2), "minimum and maximum sampling level, over the options'")
       ("contrast", new UpTo<std::string>(&contrastTokens, 4), "the contrast r g b [a] that adaptive sampling refines at, over the options'")
       ("jitter", po::value<float>(&out.jitter), "move each sample by up to this share (0 to 1) of the finest sample spacing, over the options'")
