@@ -34,17 +34,8 @@ LibraryRegistry::~LibraryRegistry() {
 
 std::vector<std::string> LibraryRegistry::foldersFor(const SourceLocation& at) const {
   std::vector<std::string> folders = paths_.libraryPaths;
-  if (const char* env = std::getenv("SANDRAY_LIBRARY_PATH")) {
-    std::string list = env;
-    size_t start = 0;
-    while (start <= list.size()) {
-      size_t colon = list.find(':', start);
-      std::string dir = list.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
-      if (!dir.empty()) folders.push_back(dir);
-      if (colon == std::string::npos) break;
-      start = colon + 1;
-    }
-  }
+  if (const char* env = std::getenv("SANDRAY_LIBRARY_PATH"))
+    for (std::string& dir : splitFolderList(env)) folders.push_back(std::move(dir));
   if (at.known()) {
     folders.push_back(folderOf(FileNames::name(at.file)));
   }

@@ -4,6 +4,8 @@
 #include <stdlib.h>
 #include <sys/stat.h>
 
+#include <algorithm>
+
 namespace sandray {
 
 bool isRegularFile(const std::string& path) {
@@ -21,6 +23,16 @@ std::string folderOf(const std::string& path) {
   if (slash == std::string::npos) return ".";
   if (slash == 0) return "/";
   return path.substr(0, slash);
+}
+
+std::vector<std::string> splitFolderList(const std::string& list) {
+  std::vector<std::string> folders;
+  for (size_t from = 0; from <= list.size();) {
+    const size_t colon = std::min(list.find(':', from), list.size());
+    if (colon > from) folders.push_back(list.substr(from, colon - from));
+    from = colon + 1;
+  }
+  return folders;
 }
 
 }  // namespace sandray

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace sandray {
 
@@ -10,5 +11,7 @@ bool isRegularFile(const std::string& path);
 std::string canonicalPath(const std::string& path);
 // The folder part of a path: "a/b.mi" -> "a", "b.mi" -> ".", "/b.mi" -> "/".
 std::string folderOf(const std::string& path);
+// The folders of a colon-separated list ("a::b:" -> "a", "b"), in order, empty ones skipped.
+std::vector<std::string> splitFolderList(const std::string& list);
 
 }  // namespace sandray

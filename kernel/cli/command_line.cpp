@@ -6,6 +6,8 @@
 #include <iterator>
 #include <sstream>
 
+#include "base/files.h"
+
 namespace po = boost::program_options;
 
 namespace sandray {
@@ -149,11 +151,7 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
   }
   out.includePaths.insert(out.includePaths.end(), includeLong.begin(), includeLong.end());
   for (const std::string& list : texturePathLists)
-    for (size_t from = 0; from <= list.size();) {
-      const size_t colon = std::min(list.find(':', from), list.size());
-      if (colon > from) out.texturePaths.push_back(list.substr(from, colon - from));
-      from = colon + 1;
-    }
+    for (std::string& folder : splitFolderList(list)) out.texturePaths.push_back(std::move(folder));
   out.libraryPaths.insert(out.libraryPaths.end(), libraryLong.begin(), libraryLong.end());
   for (const std::string& f : out.files) {
     if (f.size() > 1 && f[0] == '-') {

@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 
+#include "base/files.h"
 #include "render/ray_math.h"
 #include "shader.h"
 
@@ -21,16 +21,11 @@ void Renderer::resolveTextureFiles(const db::Database& db) {
     if (!t.path.empty() && t.path[0] != '/') {
       // Relative names: the texture path's folders, the working folder, then the folder of the
       // file that named it (where a file that is nowhere is then reported missing).
-      auto readable = [](const std::string& path) {
-        std::FILE* f = std::fopen(path.c_str(), "rb");
-        if (f) std::fclose(f);
-        return f != nullptr;
-      };
       auto onPath = std::find_if(texturePaths_.begin(), texturePaths_.end(),
-                                 [&](const std::string& folder) { return readable(folder + "/" + t.path); });
+                                 [&](const std::string& folder) { return isRegularFile(folder + "/" + t.path); });
       if (onPath != texturePaths_.end()) {
         t.path = *onPath + "/" + t.path;
-      } else if (!readable(t.path) && e.element.location.known()) {
+      } else if (!isRegularFile(t.path) && e.element.location.known()) {
         const std::string& scene = FileNames::name(e.element.location.file);
         size_t slash = scene.rfind('/');
         if (slash != std::string::npos) t.path = scene.substr(0, slash + 1) + t.path;
