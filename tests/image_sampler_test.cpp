@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "render/image_sampler.h"
@@ -479,6 +482,45 @@ TEST(ImageSampler, WideFiltersBlurAStepSymmetrically) {
   EXPECT_NEAR(im[(row + 15) * 4] + im[(row + 16) * 4], 1.0f, 1e-6);
   EXPECT_GT(im[(row + 15) * 4], 0.0f);
   EXPECT_FLOAT_EQ(im[(row + 17) * 4], 1.0f);
+}
+
+// A shader may run TBB loops of its own. While its thread waits for such a loop, TBB may hand
+// it another task of the render's arena: another row of cells, whose sampling would reuse the
+// thread's scratch buffers that the waiting row still holds. The sampler keeps a source's
+// nested loops apart from its own rows, so a row's sampling is never entered again on the
+// thread that is inside it, and the image is the one a plain source gives.
+TEST(ImageSampler, ASourceRunningTbbLoopsOfItsOwnIsNotReenteredByOtherRows) {
+  class NestedLoopSource final : public FunctionSource {
+   public:
+    using FunctionSource::FunctionSource;
+    void sampleMany(int count, const float* xy, float* values, uint8_t* answered) override {
+      thread_local int inside = 0;
+      if (inside > 0) reentered = true;
+      ++inside;
+      tbb::parallel_for(0, count, [&](int k) {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(5);
+        while (std::chrono::steady_clock::now() < until) {}
+        answered[k] = sample(xy[2 * k], xy[2 * k + 1], values + kSampleValues * k) ? 1 : 0;
+      }, tbb::simple_partitioner());
+      --inside;
+    }
+    std::atomic<bool> reentered{false};
+  };
+  auto rings = [](float x, float y) { return std::sin(0.05f * ((x - 9) * (x - 9) + (y - 20) * (y - 20))) > 0 ? 1.0f : 0.0f; };
+  for (int level : {1, 2}) {
+    SCOPED_TRACE(::testing::Message() << "samples 0 " << level);
+    SamplingSettings s = settings(0, level);
+    FunctionSource plain(rings);
+    const std::vector<float> expected = render(s, plain);
+    NestedLoopSource nested(rings);
+    // More threads than this machine's cores, so that a thread can be idle while two others
+    // hold rows: the case in which a waiting thread is given another row.
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 8);
+    for (int run = 0; run < 20; ++run) {
+      ASSERT_EQ(render(s, nested, 8), expected) << "run " << run;
+      ASSERT_FALSE(nested.reentered) << "run " << run;
+    }
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "base/cache_line_allocator.h"
 #include "base/huge_page_allocator.h"
@@ -279,7 +280,10 @@ class AdaptiveSampler : private LatticeLayout {
     // Not cleared: the source answers every position, and only answered values are read.
     // Grown, never shrunk, so that they are zeroed once, not at every larger batch.
     if (answered.size() < size_t(count)) values.resize(size_t(count) * kSampleValues), answered.resize(size_t(count));
-    source_.sampleMany(count, xy.data(), values.data(), answered.data());
+    // Isolated: a shader that runs TBB loops of its own may otherwise, while its thread waits
+    // for them, be handed another row of this render, which would reuse this thread's scratch
+    // buffers while this row still holds them (ImageSampler.ASourceRunningTbbLoopsOfItsOwn...).
+    tbb::this_task_arena::isolate([&] { source_.sampleMany(count, xy.data(), values.data(), answered.data()); });
     for (int k = 0; k < count; ++k) {
       float* c = lattice_.color(todo[2 * k], todo[2 * k + 1]);
       if (answered[k])
