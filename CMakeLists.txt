@@ -17,6 +17,13 @@ add_library(sandray_warnings INTERFACE)
 add_library(sandray::warnings ALIAS sandray_warnings)
 target_compile_options(sandray_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror -Wno-unused-parameter)
 
+# Functions and loops on cache-line boundaries in optimised builds: otherwise a change to one file
+# moves the code of others and their speed with it. Adding an #include to image_sampler.cpp made
+# renders 5-7% slower (bench/scenes/aa.mi at 1536 x 1152, uniform `samples 2 2` 1.60 s to 1.71 s,
+# `samples 1 3` 1.08 s to 1.15 s, medians of 5) in code it does not touch (Renderer::sampleLight,
+# ShaderHost::invoke); with these flags both builds took 1.60-1.61 s and 1.07-1.08 s.
+add_compile_options($<$<NOT:$<CONFIG:Debug>>:-falign-functions=64> $<$<NOT:$<CONFIG:Debug>>:-falign-loops=32>)
+
 if(SANDRAY_SANITIZE OR SANDRAY_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
