@@ -497,6 +497,7 @@ TEST(ImageSampler, ASourceRunningTbbLoopsOfItsOwnIsNotReenteredByOtherRows) {
       thread_local int inside = 0;
       if (inside > 0) reentered = true;
       ++inside;
+      // Each sample takes 5 us, so that other threads take parts of the loop and this one waits.
       tbb::parallel_for(0, count, [&](int k) {
         const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(5);
         while (std::chrono::steady_clock::now() < until) {}
