@@ -9,14 +9,16 @@ set pointsize 1.2
 keep(col, name) = (strcol(1) eq name) ? column(col) : 1/0
 
 # 1. Anti-aliasing: RMSE and max error against render time, uniform against adaptive.
+# One key for both panels, beside them: inside either it hid points.
 set output dir.'/aa.png'
-set multiplot layout 1,2 title 'Anti-aliasing (bench/scenes/aa.mi): error against a 1024-sample reference'
+set terminal pngcairo size 1150,560 font 'DejaVu Sans,11' noenhanced
+set multiplot layout 1,2 margins 0.09,0.76,0.11,0.88 spacing 0.09 title 'Anti-aliasing (bench/scenes/aa.mi): error against a 1024-sample reference'
 set logscale xy
 set xlabel 'render time (s)'
 set ylabel 'RMSE'
-set key top right
-set xrange [0.001:10]  # room above and on the right for the key
-set yrange [0.005:0.6]
+set key at screen 0.995,0.88 right top box opaque
+set xrange [0.003:1]
+set yrange [0.004:0.3]
 plot dir.'/aa.csv' using 5:(keep(6, 'uniform')) title 'uniform 1/4/16/64 spp' lw 2, \
      '' using 5:(keep(6, 'adaptive -1..3')) title 'adaptive -1 3', \
      '' using 5:(keep(6, 'adaptive 0..3')) title 'adaptive 0 3', \
@@ -29,7 +31,8 @@ plot dir.'/aa.csv' using 5:(keep(6, 'uniform')) title 'uniform 1/4/16/64 spp' lw
      '' using 5:(keep(6, 'oracle 0..3')) title 'bound, from 1 spp' with points pt 7 ps 1.8, \
      '' using 5:(keep(6, 'oracle 1..3')) title 'bound, from 4 spp' with points pt 5 ps 1.8
 set ylabel 'largest error of one pixel'
-set autoscale xy
+unset key
+set autoscale y
 plot dir.'/aa.csv' using 5:(keep(7, 'uniform')) title 'uniform 1/4/16/64 spp' lw 2, \
      '' using 5:(keep(7, 'adaptive -1..3')) title 'adaptive -1 3', \
      '' using 5:(keep(7, 'adaptive 0..3')) title 'adaptive 0 3', \
@@ -40,6 +43,10 @@ plot dir.'/aa.csv' using 5:(keep(7, 'uniform')) title 'uniform 1/4/16/64 spp' lw
      '' using 5:(keep(7, 'adaptive 1..3 jitter')) title 'adaptive 1 3, jitter 1' dt 2, \
      '' using 5:(keep(7, 'adaptive 1..2 jitter')) title 'adaptive 1 2, jitter 1' dt 2
 unset multiplot
+set terminal pngcairo size 900,560 font 'DejaVu Sans,11' noenhanced
+set key default
+set key top right box opaque
+set autoscale xy
 
 # 2. Area-light noise against Lambert's closed form, with the 1/sqrt(N) line.
 set output dir.'/area_light.png'
