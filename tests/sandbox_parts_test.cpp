@@ -39,6 +39,20 @@ TEST(TrustPolicy, TrustedFoldersAndFilesRunInProcess) {
   EXPECT_TRUE(policy.sandboxes("/opt/sandray/lib/base.so"));
 }
 
+// A -trust that names no file would leave the library it was meant for sandboxed without a
+// word (a file name alone, say, where the library is linked from a -L folder): it is warned of.
+TEST(TrustPolicy, ATrustedFileThatDoesNotExistIsWarnedOf) {
+  SessionOptions options;
+  options.trust.mode = plugins::SandboxMode::Untrusted;  // the command line's default
+  options.trust.trustedFiles = {std::string(SANDRAY_TEST_SHADER_DIR) + "/test_shaders.so", "no_such_shaders.so"};
+  SceneRun run(options);
+  EXPECT_EQ(run.warnings(), (std::vector<std::string>{
+                                "-trust no_such_shaders.so: no such file, so it trusts no library; give the path of the "
+                                "library as `link` finds it (a relative path is taken from the working folder)"}));
+  options.trust.mode = plugins::SandboxMode::All;  // trust means nothing then
+  EXPECT_TRUE(SceneRun(options).warnings().empty());
+}
+
 TEST(ElfExports, ReadsTheShadersOfALibraryWithoutLoadingIt) {
   std::unordered_set<std::string> names;
   std::string problem;

@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "base/files.h"
 #include "mi/parser.h"
 #include "shader.h"
 
@@ -37,6 +38,14 @@ Session::Session(DiagnosticSink& sink, SessionOptions options)
   if (options_.verbosity >= 0) messages_.setCommandLineLevel(options_.verbosity);
   plugins::ShaderHost::setActive(&shaders_);
   if (options_.echoTo) echo_ = std::make_unique<mi::EchoWriter>(options_.echoTo);
+  // Trust goes by a library's path, so a -trust that names no file trusts nothing, and the
+  // library it was meant for would run in a sandbox worker without a word.
+  if (options_.trust.mode == plugins::SandboxMode::Untrusted && !options_.insideWorker)
+    for (const std::string& file : options_.trust.trustedFiles)
+      if (!isRegularFile(file))
+        messages_.warning(Module::Plugins, SourceLocation{},
+                          "-trust " + file + ": no such file, so it trusts no library; give the path of the library "
+                          "as `link` finds it (a relative path is taken from the working folder)");
 }
 
 Session::~Session() {
