@@ -9,6 +9,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#ifdef SANDRAY_VALGRIND_CLIENT_REQUESTS  // tests/CMakeLists.txt: the sampler's reads check
+#include <valgrind/memcheck.h>
+#endif
+
 #include "base/cache_line_allocator.h"
 #include "base/huge_page_allocator.h"
 #include "render/sample_pattern.h"
@@ -48,7 +52,32 @@ struct UninitializedHugePages : HugePageAllocator<T> {
 // Rows [base, base + rows) of the window's lattice.
 class LatticeRows {
  public:
-  explicit LatticeRows(int width) : width_(width) {}
+  // Storage kept for the thread's next lattice: a sandbox worker's thread samples band after
+  // band, and the fresh huge pages of a new lattice for each cost the kernel's zeroing of them
+  // (bench/scenes/aa.mi at 1536 x 1152, `samples 0 3` with nothing split: 71 bands of 36 MB).
+  // Up to kKeptBytes, so that a thread does not hold a large lattice for good.
+  enum class Storage { Own, ReusedOnThisThread };
+  static constexpr size_t kKeptBytes = size_t(256) << 20;
+
+  LatticeRows(int width, Storage storage) : width_(width), reuse_(storage == Storage::ReusedOnThisThread) {
+    if (!reuse_) return;
+    colors_.swap(spare().colors);
+    states_.swap(spare().states);
+    colors_.clear();
+    states_.clear();
+#ifdef SANDRAY_VALGRIND_CLIENT_REQUESTS
+    VALGRIND_MAKE_MEM_UNDEFINED(colors_.data(), colors_.capacity() * sizeof(float));
+#endif
+  }
+  ~LatticeRows() {
+    if (reuse_ && colors_.capacity() * sizeof(float) + states_.capacity() <= kKeptBytes) {
+      spare().colors.swap(colors_);
+      spare().states.swap(states_);
+    }
+  }
+  LatticeRows(const LatticeRows&) = delete;
+  LatticeRows& operator=(const LatticeRows&) = delete;
+
   // An empty lattice starts at `row` instead of the window's first.
   void startAt(int row) {
     if (rows_ == 0) base_ = row;
@@ -72,9 +101,20 @@ class LatticeRows {
   }
 
  private:
+  using Colors = std::vector<float, UninitializedHugePages<float>>;  // written before read: not zeroed
+  struct Spare {
+    Colors colors;
+    std::vector<uint8_t> states;
+  };
+  static Spare& spare() {
+    thread_local Spare kept;
+    return kept;
+  }
+
   int width_;
+  bool reuse_;
   int base_ = 0, rows_ = 0;
-  std::vector<float, UninitializedHugePages<float>> colors_;  // written before read: not zeroed
+  Colors colors_;
   std::vector<uint8_t> states_;
 };
 
@@ -143,7 +183,8 @@ class AdaptiveSampler : private LatticeLayout {
   // is done again for the rows two tasks share, and its sums are held for the task's rows.
   static constexpr int kFilterChunk = 16;
 
-  AdaptiveSampler(const SamplingSettings& s, SampleSource& source) : LatticeLayout(s), source_(source), lattice_(nx_) {
+  AdaptiveSampler(const SamplingSettings& s, SampleSource& source, LatticeRows::Storage storage)
+      : LatticeLayout(s), source_(source), lattice_(nx_, storage) {
     // filterRow keeps a pixel's own point where the taps' products sum to nothing; so must the
     // corners, or writing a depth image would change the colours (lanczos 1 1 at level 1,
     // whose taps fall on its zeros). The same sum as filterRow's, for a pixel inside the window.
@@ -708,13 +749,14 @@ void SampleSource::sampleMany(int count, const float* xy, float* values, uint8_t
 
 uint64_t sampleImage(const SamplingSettings& settings, SampleSource& source, float* pixels, float* depth,
                      int imageWidth, ProgressBar* progress) {
-  AdaptiveSampler sampler(settings, source);
+  AdaptiveSampler sampler(settings, source, LatticeRows::Storage::Own);
   return sampler.run(pixels, depth, imageWidth, progress);
 }
 
 uint64_t sampleWindowRows(const SamplingSettings& settings, SampleSource& source, int first, int last, float* rgba,
                           float* depth) {
-  AdaptiveSampler sampler(settings, source);
+  // A worker's thread renders band after band: each band's lattice reuses the last one's pages.
+  AdaptiveSampler sampler(settings, source, LatticeRows::Storage::ReusedOnThisThread);
   return sampler.runRows(first, last, rgba, depth);
 }
 
