@@ -360,11 +360,15 @@ class AdaptiveSampler : private LatticeLayout {
   bool differs(int i0, int j0, int s) {
     const float* c[4] = {lattice_.color(i0, j0), lattice_.color(i0 + s, j0), lattice_.color(i0, j0 + s),
                          lattice_.color(i0 + s, j0 + s)};
-    for (int k = 0; k < 4; ++k) {
-      float lo = std::min({c[0][k], c[1][k], c[2][k], c[3][k]}), hi = std::max({c[0][k], c[1][k], c[2][k], c[3][k]});
-      if (hi - lo > settings_.contrast[k]) return true;
-    }
-    return false;
+    // All four channels, with no early exit: in the profile below (key), refineRow took 8%
+    // fewer samples than with a branch for each channel.
+    float lo[4], hi[4];
+    for (int k = 0; k < 4; ++k) lo[k] = hi[k] = c[0][k];
+    for (int corner = 1; corner < 4; ++corner)
+      for (int k = 0; k < 4; ++k) lo[k] = std::min(lo[k], c[corner][k]), hi[k] = std::max(hi[k], c[corner][k]);
+    bool any = false;
+    for (int k = 0; k < 4; ++k) any |= hi[k] - lo[k] > settings_.contrast[k];
+    return any;
   }
 
   // The row's cells, whose corners are traced: split where they differ, else interpolated.
@@ -386,15 +390,16 @@ class AdaptiveSampler : private LatticeLayout {
     for (int cx = 0; cx < cellsX_; ++cx) cells.push_back(key(cx * cell_, j0));
     for (int s = cell_; !cells.empty(); s /= 2) {
       if (s <= tracedStep_) {
-        for (int64_t c : cells) fill(int(c % nx_), int(c / nx_), s);
+        for (int64_t c : cells) fill(keyI(c), keyJ(c), s);
         break;
       }
       batch.clear();
       fresh.clear();
       split.assign(cells.size(), 0);
+      size_t splits = 0;
       for (size_t k = 0; k < cells.size(); ++k) {
-        const int i0 = int(cells[k] % nx_), c0 = int(cells[k] / nx_);
-        if (differs(i0, c0, s)) split[k] = 1, splitPoints(i0, c0, s, batch), fresh.push_back(k);
+        const int i0 = keyI(cells[k]), c0 = keyJ(cells[k]);
+        if (differs(i0, c0, s)) split[k] = 1, ++splits, splitPoints(i0, c0, s, batch), fresh.push_back(k);
       }
       while (!batch.empty()) {
         trace(batch.data(), batch.size() / 2, taken);
@@ -406,42 +411,53 @@ class AdaptiveSampler : private LatticeLayout {
           // above and below (only inside the row of `min` cells), it is looked for.
           if (k > 0 && cells[k - 1] == cells[k] - s) around[count++] = k - 1;
           if (k + 1 < cells.size() && cells[k + 1] == cells[k] + s) around[count++] = k + 1;
-          const int64_t row = cells[k] / nx_;
+          const int row = keyJ(cells[k]);
           for (int dj : {-s, s}) {
             if (row + dj < j0 || row + dj >= j0 + cell_) continue;
-            const int64_t there = cells[k] + int64_t(dj) * nx_;
+            const int64_t there = cells[k] + key(0, dj);
             auto at = std::lower_bound(cells.begin(), cells.end(), there);
             if (at != cells.end() && *at == there) around[count++] = size_t(at - cells.begin());
           }
           for (size_t a = 0; a < count; ++a) {
             const size_t m = around[a];
-            const int i = int(cells[m] % nx_), j = int(cells[m] / nx_);
+            const int i = keyI(cells[m]), j = keyJ(cells[m]);
             if (split[m] || !edgeDiffers(i, j, s, j0)) continue;
-            split[m] = 1, splitPoints(i, j, s, batch), next.push_back(m);
+            split[m] = 1, ++splits, splitPoints(i, j, s, batch), next.push_back(m);
           }
         }
         fresh.swap(next);
       }
       // The split cells' quarters, in order: the cells of one lattice row of this level share
       // their upper quarters' row, then their lower quarters'.
+      // Where nothing was split and nothing is to be filled (the `min` cells of a pixel
+      // filtered from its corners), the row is done: most rows of most images.
       finer.clear();
+      const bool fillUnsplit = !(fromCorners_ && s == cell_);
+      if (splits == 0 && !fillUnsplit) break;
       const int h = s / 2;
+      const uint8_t* isSplit = split.data();
       for (size_t first = 0; first < cells.size();) {
-        const int64_t row = cells[first] / nx_;
+        const int row = keyJ(cells[first]);
         size_t last = first;
-        while (last < cells.size() && cells[last] / nx_ == row) ++last;
-        for (int q = 0; q < 2; ++q)
+        while (last < cells.size() && keyJ(cells[last]) == row) ++last;
+        for (int q = 0; q < 2 && splits > 0; ++q)
           for (size_t k = first; k < last; ++k)
-            if (split[k]) finer.push_back(cells[k] + int64_t(q) * h * nx_), finer.push_back(cells[k] + int64_t(q) * h * nx_ + h);
-        for (size_t k = first; k < last; ++k)
-          if (!split[k] && !(fromCorners_ && s == cell_)) fill(int(cells[k] % nx_), int(row), s);
+            if (isSplit[k]) finer.push_back(cells[k] + key(0, q * h)), finer.push_back(cells[k] + key(h, q * h));
+        for (size_t k = first; k < last && fillUnsplit; ++k)
+          if (!isSplit[k]) fill(keyI(cells[k]), row, s);
         first = last;
       }
       cells.swap(finer);
     }
   }
 
-  int64_t key(int i, int j) const { return int64_t(j) * nx_ + i; }
+  // A cell by its corner (i, j): j in the high half, so that keys sort by row, then column, and
+  // neither comes back through a division (up to four a cell per level: a fifth of refineRow's
+  // time where nothing is split, `samples 1 2` at 1920 x 1440 in a profile). A key plus or
+  // minus a step within the row stays in its row for every cell that exists there.
+  static int64_t key(int i, int j) { return int64_t(j) * (int64_t(1) << 32) + i; }
+  static int keyI(int64_t key) { return int(uint32_t(uint64_t(key))); }
+  static int keyJ(int64_t key) { return int(key >> 32); }
 
   // The five new points of the cell of side s at lattice point (i0, j0), into `batch`.
   void splitPoints(int i0, int j0, int s, PerThreadVector<int>& batch) {
