@@ -2,7 +2,7 @@
 // the sandray command line across their settings, and writes CSV files and the summary
 // page (docs/charts/summary.md) that charts.gp and docs/benchmarks.md are made from.
 //   bench_accuracy SANDRAY BUILD_DIR SOURCE_DIR CHARTS_DIR [runs] [part...]
-// Parts: aa, area_light, filters, trace_depth, sandbox, scaling, stability (default: all).
+// Parts: aa, aa_large, area_light, filters, trace_depth, sandbox, scaling, stability (default: all).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   const std::string sandray = argv[1], build = argv[2], source = argv[3], charts = argv[4];
   const int runs = argc > 5 ? std::max(1, std::atoi(argv[5])) : 3;
   const std::vector<std::pair<std::string, std::function<void(BenchContext&)>>> parts{
-      {"aa", antiAliasing}, {"area_light", areaLightNoise}, {"filters", pixelFilters}, {"trace_depth", traceDepth},
+      {"aa", antiAliasing}, {"aa_large", antiAliasingLarge}, {"area_light", areaLightNoise}, {"filters", pixelFilters}, {"trace_depth", traceDepth},
       {"sandbox", sandboxCost}, {"scaling", scaling}, {"stability", stability}};
   std::vector<std::string> chosen(argv + std::min(argc, 6), argv + argc);
   for (const std::string& name : chosen) {

@@ -8,7 +8,7 @@ keeps the others as the page had them, in the suite's order; a fresh part gets t
 import re
 import sys
 
-ORDER = ["aa", "area_light", "filters", "trace_depth", "sandbox", "scaling", "stability"]
+ORDER = ["aa", "aa_large", "area_light", "filters", "trace_depth", "sandbox", "scaling", "stability"]
 PART = re.compile(r"<!-- part: (\w+) -->\n(.*?)<!-- part end: \1 -->\n?", re.S)
 
 

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <regex>
 #include <stdexcept>
@@ -122,10 +123,10 @@ struct AaCurve {
   std::vector<Point> byTime, bySamples;
 };
 
-AaResult measureAa(const AaSetting& s, const Measured& m, const std::string& reference) {
+AaResult measureAa(const AaSetting& s, const Measured& m, const std::string& reference, int pixels) {
   Difference d = difference(m.image, reference);
   if (!d.comparable) throw std::runtime_error(m.image + " cannot be compared with the reference");
-  const double spp = eyeRays(m.log) / kAaPixels;
+  const double spp = eyeRays(m.log) / pixels;
   return {format("%s,%d %d,%s,%.2f,%.5f,%.6f,%.5f", s.name().c_str(), s.minLevel, s.maxLevel, s.contrast.c_str(), spp,
                  m.renderSeconds, d.rmse, d.maxError),
           {m.renderSeconds, d.rmse},
@@ -135,15 +136,15 @@ AaResult measureAa(const AaSetting& s, const Measured& m, const std::string& ref
 // The reference: 256 jittered samples a pixel (sandray's most) at twice the resolution,
 // averaged 2 x 2, which is 1024 a pixel through the scene's one-pixel box filter. Its own
 // error is shown by `check`, 256 jittered samples at the image's resolution, against it.
-Measured aaReference(BenchContext& bench, const std::string& scene) {
-  Measured fine = bench.render(scene, "aa_reference_2x",
-                               {"-samples", "4", "4", "-jitter", "1", "-resolution", std::to_string(2 * kAaWidth),
-                                std::to_string(2 * kAaHeight)},
+Measured aaReference(BenchContext& bench, const std::string& scene, int width, int height, const std::string& name) {
+  Measured fine = bench.render(scene, name + "_2x",
+                               {"-samples", "4", "4", "-jitter", "1", "-resolution", std::to_string(2 * width),
+                                std::to_string(2 * height)},
                                1);
   std::string error;
   Image image = readImage(fine.image, &error);
   if (image.empty()) throw std::runtime_error(fine.image + ": " + error);
-  fine.image = bench.work() + "/aa_reference.exr";
+  fine.image = bench.work() + "/" + name + ".exr";
   if (!writeImage(averageBlocks(image, 2), fine.image, &error)) throw std::runtime_error(fine.image + ": " + error);
   return fine;
 }
@@ -168,12 +169,62 @@ void equalRmseSummary(BenchContext& bench, const std::string& what, const Measur
                          uniform16Rmse));
 }
 
+// An anti-aliasing part's settings and their render jobs, named `prefix` and the setting.
+struct AaGrid {
+  std::string scene, prefix;
+  std::vector<std::string> extraArgs;  // for every setting, such as -resolution
+  std::vector<AaSetting> settings;
+  std::vector<RenderJob> jobs;
+
+  void add(bool jitter, int minLevel, int maxLevel, const std::string& contrast) {
+    const std::string mn = std::to_string(minLevel), mx = std::to_string(maxLevel);
+    const bool uniform = contrast == "-";
+    std::vector<std::string> args{"-samples", mn, mx};
+    if (!uniform) args.insert(args.end(), {"-contrast", contrast, contrast, contrast, contrast});
+    if (jitter) args.insert(args.end(), {"-jitter", "1"});
+    args.insert(args.end(), extraArgs.begin(), extraArgs.end());
+    const std::string method = uniform ? "uniform" : format("adaptive %d..%d", minLevel, maxLevel);
+    settings.push_back({method, jitter, minLevel, maxLevel, contrast});
+    jobs.push_back({scene, prefix + (jitter ? "j" : "") + mn + "_" + mx + "_" + contrast, args});
+  }
+};
+
+// Every setting of `grid` measured against the reference: the page's table (whose header
+// the caller wrote) and the CSV rows, and per jitter, uniform 16 and the adaptive curves.
+struct AaTable {
+  std::vector<std::string> rows;
+  std::map<bool, std::pair<size_t, double>> uniform16;  // its job and RMSE
+  std::map<bool, std::vector<AaCurve>> curves;
+};
+
+AaTable tabulateAa(BenchContext& bench, const AaGrid& grid, const std::vector<Measured>& measured,
+                   const std::string& reference, int pixels) {
+  bench.summary("| method | samples | contrast | samples per pixel | render s | RMSE | max error |\n"
+                "| --- | --- | --- | ---: | ---: | ---: | ---: |");
+  AaTable table;
+  for (size_t k = 0; k < grid.settings.size(); ++k) {
+    const AaSetting& s = grid.settings[k];
+    AaResult r = measureAa(s, measured[k], reference, pixels);
+    table.rows.push_back(r.row);
+    bench.summary("| " + std::regex_replace(r.row, std::regex(","), " | ") + " |");
+    if (s.uniform()) {
+      if (s.minLevel == 2) table.uniform16[s.jitter] = {k, r.byTime.rmse};
+      continue;
+    }
+    auto& named = table.curves[s.jitter];
+    if (named.empty() || named.back().name != s.name()) named.push_back({s.name(), {}, {}});
+    named.back().byTime.push_back(r.byTime);
+    named.back().bySamples.push_back(r.bySamples);
+  }
+  return table;
+}
+
 }  // namespace
 
 void antiAliasing(BenchContext& bench) {
-  const std::string scene = bench.scene("aa.mi");
-  const Measured reference = aaReference(bench, scene);
-  const Measured check = bench.render(scene, "aa_reference_check", {"-samples", "4", "4", "-jitter", "1"}, 1);
+  AaGrid grid{bench.scene("aa.mi"), "aa_", {}, {}, {}};
+  const Measured reference = aaReference(bench, grid.scene, kAaWidth, kAaHeight, "aa_reference");
+  const Measured check = bench.render(grid.scene, "aa_reference_check", {"-samples", "4", "4", "-jitter", "1"}, 1);
 
   // Every setting in rounds: adaptive sampling's time is compared with uniform sampling's.
   // Level 3 refines edges past uniform 16's accuracy; level 2 stops where it does. The scene
@@ -181,24 +232,14 @@ void antiAliasing(BenchContext& bench) {
   // sampling and the adaptive ranges that start at 4 samples a pixel.
   const std::pair<int, int> ranges[] = {{-1, 3}, {0, 3}, {1, 3}, {0, 2}, {1, 2}};
   const char* const contrasts[] = {"0.5", "0.2", "0.1", "0.05", "0.02"};
-  std::vector<AaSetting> settings;
-  std::vector<RenderJob> jobs;
-  auto add = [&](bool jitter, const std::string& method, int minLevel, int maxLevel, const std::string& contrast) {
-    const std::string mn = std::to_string(minLevel), mx = std::to_string(maxLevel);
-    std::vector<std::string> args{"-samples", mn, mx};
-    if (contrast != "-") args.insert(args.end(), {"-contrast", contrast, contrast, contrast, contrast});
-    if (jitter) args.insert(args.end(), {"-jitter", "1"});
-    settings.push_back({method, jitter, minLevel, maxLevel, contrast});
-    jobs.push_back({scene, "aa_" + std::string(jitter ? "j" : "") + mn + "_" + mx + "_" + contrast, args});
-  };
   for (bool jitter : {false, true}) {
-    for (int level = 0; level <= 3; ++level) add(jitter, "uniform", level, level, "-");
+    for (int level = 0; level <= 3; ++level) grid.add(jitter, level, level, "-");
     for (auto [minLevel, maxLevel] : ranges) {
       if (jitter && minLevel < 1) continue;
-      for (const char* contrast : contrasts)
-        add(jitter, format("adaptive %d..%d", minLevel, maxLevel), minLevel, maxLevel, contrast);
+      for (const char* contrast : contrasts) grid.add(jitter, minLevel, maxLevel, contrast);
     }
   }
+  std::vector<RenderJob> jobs = grid.jobs;
   jobs.push_back({bench.variant("aa.mi", "\"cam_i\" \"lamp_i\" \"bars_i\" \"floor_i\"", "\"cam_i\" \"lamp_i\""), "aa_empty",
                   {"-samples", "2", "2"}});
   const std::vector<Measured> measured = bench.renderRounds(jobs);
@@ -210,32 +251,35 @@ void antiAliasing(BenchContext& bench) {
                        "samples at the image's resolution differ from it by RMSE %.5f. Its settings ran in rounds, each once a "
                        "round, so that the machine's load fell on all of them alike._\n",
                        difference(check.image, reference.image).rmse));
-  bench.summary("| method | samples | contrast | samples per pixel | render s | RMSE | max error |\n"
-                "| --- | --- | --- | ---: | ---: | ---: | ---: |");
-  std::vector<std::string> rows;
-  // Per jitter: uniform 16 and every adaptive curve, by name.
-  std::map<bool, std::pair<size_t, double>> uniform16;  // its job and RMSE
-  std::map<bool, std::vector<AaCurve>> curves;
-  for (size_t k = 0; k < settings.size(); ++k) {
-    const AaSetting& s = settings[k];
-    AaResult r = measureAa(s, measured[k], reference.image);
-    rows.push_back(r.row);
-    bench.summary("| " + std::regex_replace(r.row, std::regex(","), " | ") + " |");
-    if (s.uniform()) {
-      if (s.minLevel == 2) uniform16[s.jitter] = {k, r.byTime.rmse};
-      continue;
-    }
-    auto& named = curves[s.jitter];
-    if (named.empty() || named.back().name != s.name()) named.push_back({s.name(), {}, {}});
-    named.back().byTime.push_back(r.byTime);
-    named.back().bySamples.push_back(r.bySamples);
-  }
+  AaTable table = tabulateAa(bench, grid, measured, reference.image, kAaPixels);
   for (bool jitter : {false, true})
     equalRmseSummary(bench, jitter ? "With `jitter 1`" : "On a regular lattice (the scene as it is)",
-                     measured[uniform16[jitter].first], uniform16[jitter].second, curves[jitter]);
+                     measured[table.uniform16[jitter].first], table.uniform16[jitter].second, table.curves[jitter]);
   const std::vector<Measured> uniform(measured.begin(), measured.begin() + 4);
-  levelOracle(bench, uniform, measured.back(), reference, rows);
-  bench.writeCsv("aa", "method,samples,contrast,spp,render_s,rmse,max_error", rows);
+  levelOracle(bench, uniform, measured.back(), reference, table.rows);
+  bench.writeCsv("aa", "method,samples,contrast,spp,render_s,rmse,max_error", table.rows);
+}
+
+void antiAliasingLarge(BenchContext& bench) {
+  // The aa part's scene at a size frames are rendered at, 4:3 as the scene is: its bars are
+  // 1.5 to 10 pixels wide there, and a smaller share of the pixels lies on an edge.
+  constexpr int kWidth = 1920, kHeight = 1440;
+  AaGrid grid{bench.scene("aa.mi"), "aa_large_", {"-resolution", std::to_string(kWidth), std::to_string(kHeight)}, {}, {}};
+  const Measured reference = aaReference(bench, grid.scene, kWidth, kHeight, "aa_large_reference");
+  for (int level : {1, 2}) grid.add(false, level, level, "-");
+  const std::pair<int, int> ranges[] = {{1, 2}, {0, 3}, {1, 3}};
+  const std::vector<const char*> contrasts[] = {{"0.1", "0.05"}, {"0.2", "0.1"}, {"0.5", "0.2"}};
+  for (size_t r = 0; r < std::size(ranges); ++r)
+    for (const char* contrast : contrasts[r]) grid.add(false, ranges[r].first, ranges[r].second, contrast);
+  const std::vector<Measured> measured = bench.renderRounds(grid.jobs);
+
+  bench.summary(format("### Anti-aliasing at %d x %d (`bench/scenes/aa.mi`, box filter; reference: 1024 jittered samples "
+                       "per pixel)\n",
+                       kWidth, kHeight));
+  AaTable table = tabulateAa(bench, grid, measured, reference.image, kWidth * kHeight);
+  equalRmseSummary(bench, format("At %d x %d", kWidth, kHeight), measured[table.uniform16[false].first],
+                   table.uniform16[false].second, table.curves[false]);
+  bench.writeCsv("aa_large", "method,samples,contrast,spp,render_s,rmse,max_error", table.rows);
 }
 
 void areaLightNoise(BenchContext& bench) {

@@ -7,10 +7,11 @@
 namespace sandray::accuracy {
 
 // suite_sampling.cpp: error against time.
-void antiAliasing(BenchContext& bench);    // uniform against adaptive sampling
-void areaLightNoise(BenchContext& bench);  // light samples against Lambert's closed form
-void pixelFilters(BenchContext& bench);    // blur, ringing, error and time of the five filters
-void traceDepth(BenchContext& bench);      // depth 1..8 against depth 16
+void antiAliasing(BenchContext& bench);       // uniform against adaptive sampling
+void antiAliasingLarge(BenchContext& bench);  // the same at 1920 x 1440
+void areaLightNoise(BenchContext& bench);     // light samples against Lambert's closed form
+void pixelFilters(BenchContext& bench);       // blur, ringing, error and time of the five filters
+void traceDepth(BenchContext& bench);         // depth 1..8 against depth 16
 
 // suite_cost.cpp: time against size.
 void sandboxCost(BenchContext& bench);  // in-process against -sandbox all

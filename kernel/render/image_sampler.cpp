@@ -360,8 +360,8 @@ class AdaptiveSampler : private LatticeLayout {
   bool differs(int i0, int j0, int s) {
     const float* c[4] = {lattice_.color(i0, j0), lattice_.color(i0 + s, j0), lattice_.color(i0, j0 + s),
                          lattice_.color(i0 + s, j0 + s)};
-    // All four channels, with no early exit: in the profile below (key), refineRow took 8%
-    // fewer samples than with a branch for each channel.
+    // All four channels, with no early exit: refineRow took 8% less time than with a branch
+    // for each channel, in the profile that key() names.
     float lo[4], hi[4];
     for (int k = 0; k < 4; ++k) lo[k] = hi[k] = c[0][k];
     for (int corner = 1; corner < 4; ++corner)
