@@ -19,7 +19,7 @@ target_compile_options(sandray_warnings INTERFACE -Wall -Wextra -Wpedantic -Werr
 
 # Functions and loops on cache-line boundaries in optimised builds: otherwise a change to one file
 # moves the code of others and their speed with it. Adding an #include to image_sampler.cpp made
-# renders 5-7% slower (bench/scenes/aa.mi at 1536 x 1152, uniform `samples 2 2` 1.60 s to 1.71 s,
+# sandboxed renders 5-7% slower (bench/scenes/aa.mi at 1536 x 1152, `samples 2 2` 1.60 s to 1.71 s,
 # `samples 1 3` 1.08 s to 1.15 s, medians of 5) in code it does not touch (Renderer::sampleLight,
 # ShaderHost::invoke); with these flags both builds took 1.60-1.61 s and 1.07-1.08 s.
 add_compile_options($<$<NOT:$<CONFIG:Debug>>:-falign-functions=64> $<$<NOT:$<CONFIG:Debug>>:-falign-loops=32>)
