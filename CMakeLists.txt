@@ -17,7 +17,7 @@ add_library(sandray_warnings INTERFACE)
 add_library(sandray::warnings ALIAS sandray_warnings)
 target_compile_options(sandray_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror -Wno-unused-parameter)
 
-# Functions and loops on cache-line boundaries in optimised builds: otherwise a change to one file
+# Functions and loops on cache-line boundaries in every build but Debug: otherwise a change to one file
 # moves the code of others and their speed with it. Adding an #include to image_sampler.cpp made
 # sandboxed renders 5-7% slower (bench/scenes/aa.mi at 1536 x 1152, `samples 2 2` 1.60 s to 1.71 s,
 # `samples 1 3` 1.08 s to 1.15 s, medians of 5) in code it does not touch (Renderer::sampleLight,

@@ -67,8 +67,13 @@ if(VALGRIND AND NOT SANDRAY_SANITIZE AND NOT SANDRAY_FUZZ)
   target_include_directories(image_sampler_reads_check PRIVATE ${PROJECT_SOURCE_DIR}/kernel)
   target_link_libraries(image_sampler_reads_check PRIVATE TBB::tbb sandray::warnings)
   # A band's lattice reuses the last band's storage; this tells valgrind that its old values
-  # count as unwritten, so that reading one is still caught.
-  target_compile_definitions(image_sampler_reads_check PRIVATE SANDRAY_VALGRIND_CLIENT_REQUESTS)
+  # count as unwritten, so that reading one is still caught (valgrind's headers come with it
+  # on Debian; without them the check is weaker for bands, not broken).
+  include(CheckIncludeFileCXX)
+  check_include_file_cxx(valgrind/memcheck.h SANDRAY_HAVE_MEMCHECK_H)
+  if(SANDRAY_HAVE_MEMCHECK_H)
+    target_compile_definitions(image_sampler_reads_check PRIVATE SANDRAY_VALGRIND_CLIENT_REQUESTS)
+  endif()
   add_test(NAME ImageSampler.ReadsNoValueItDidNotWrite
            COMMAND ${VALGRIND} -q --error-exitcode=9 $<TARGET_FILE:image_sampler_reads_check>)
   # The base shaders that trace, when their traces fail (trace depth 0): no colour a failed

@@ -47,8 +47,8 @@ TEST(TrustPolicy, ATrustedFileThatDoesNotExistIsWarnedOf) {
   options.trust.trustedFiles = {std::string(SANDRAY_TEST_SHADER_DIR) + "/test_shaders.so", "no_such_shaders.so"};
   SceneRun run(options);
   EXPECT_EQ(run.warnings(), (std::vector<std::string>{
-                                "-trust no_such_shaders.so: no such file, so it trusts no library; give the path of the "
-                                "library as `link` finds it (a relative path is taken from the working folder)"}));
+                                "-trust no_such_shaders.so: no such library file, so it trusts nothing; give the path of "
+                                "the library as `link` finds it (a relative path is taken from the working folder)"}));
   options.trust.mode = plugins::SandboxMode::All;  // trust means nothing then
   EXPECT_TRUE(SceneRun(options).warnings().empty());
 }

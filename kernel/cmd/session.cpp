@@ -44,7 +44,7 @@ Session::Session(DiagnosticSink& sink, SessionOptions options)
     for (const std::string& file : options_.trust.trustedFiles)
       if (!isRegularFile(file))
         messages_.warning(Module::Plugins, SourceLocation{},
-                          "-trust " + file + ": no such file, so it trusts no library; give the path of the library "
+                          "-trust " + file + ": no such library file, so it trusts nothing; give the path of the library "
                           "as `link` finds it (a relative path is taken from the working folder)");
 }
 
