@@ -189,8 +189,8 @@ struct AaGrid {
   }
 };
 
-// Every setting of `grid` measured against the reference: the page's table (whose header
-// the caller wrote) and the CSV rows, and per jitter, uniform 16 and the adaptive curves.
+// Every setting of `grid` measured against the reference: the page's table (its header too)
+// and the CSV rows, and per jitter, uniform 16 and the adaptive curves.
 struct AaTable {
   std::vector<std::string> rows;
   std::map<bool, std::pair<size_t, double>> uniform16;  // its job and RMSE
