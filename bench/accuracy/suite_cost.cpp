@@ -13,18 +13,20 @@ namespace sandray::accuracy {
 
 namespace {
 
-// In-process and sandboxed renders of one scene, alternating run by run; the sandboxed ones
-// with -task_size `taskSize` (0: sandray's choice of bands).
+// In-process and sandboxed renders of one scene with `args`, alternating run by run; the
+// sandboxed ones with -task_size `taskSize` (0: sandray's choice of bands).
 struct Pair {
   Measured inProcess, sandboxed;
 };
-Pair alternate(BenchContext& bench, const std::string& scene, const std::string& name, int taskSize) {
-  std::vector<std::string> sandboxed = {"-threads", "2", "-sandbox", "all"};
+Pair alternate(BenchContext& bench, const std::string& scene, const std::string& name, int taskSize,
+               const std::vector<std::string>& args) {
+  std::vector<std::string> inProcess = {"-threads", "2", "-sandbox", "off"}, sandboxed = {"-threads", "2", "-sandbox", "all"};
   if (taskSize > 0) sandboxed.insert(sandboxed.end(), {"-task_size", std::to_string(taskSize)});
+  inProcess.insert(inProcess.end(), args.begin(), args.end());
+  sandboxed.insert(sandboxed.end(), args.begin(), args.end());
   // At least five: the sandboxed runs vary most on a shared machine.
   std::vector<Measured> m = bench.renderRounds(
-      {{scene, name + "_in_process", {"-threads", "2", "-sandbox", "off"}}, {scene, name + "_sandboxed", sandboxed}},
-      std::max(5, bench.runs()));
+      {{scene, name + "_in_process", inProcess}, {scene, name + "_sandboxed", sandboxed}}, std::max(5, bench.runs()));
   return Pair{m[0], m[1]};
 }
 
@@ -39,31 +41,38 @@ void sandboxCost(BenchContext& bench) {
   bench.summary("A worker's job is a band of rows, which it samples, shades and filters (by default 1/128 of a "
                 "thread's share of the rows, at least 4,096 pixels; `-task_size n` makes it n x n pixels in whole rows): "
                 "the first four rows vary the resolution at 100,352 triangles, the next four the triangles at 640 x 360, "
-                "the rest the task size at 1280 x 720 and 100,352 triangles.\n");
-  bench.summary("| pixels | triangles | task size (band rows) | in-process wall s | sandboxed wall s | wall ratio | "
+                "the next eight the task size at 1280 x 720 and 100,352 triangles, the last three adaptive sampling "
+                "there (the others sample uniformly, `samples 0 0`), where a worker's bands each need a lattice of "
+                "their own.\n");
+  bench.summary("| pixels | triangles | task size (band rows) | samples | in-process wall s | sandboxed wall s | wall ratio | "
                 "in-process render s | sandboxed render s | render ratio |\n"
-                "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
-  auto measure = [&](const std::string& axis, int cells, int width, int height, int taskSize) {
-    const std::string name = format("sandbox_%d_%dx%d", cells, width, height);
-    Pair p = alternate(bench, bench.writeScene(name, bench::lambertGridScene(cells, width, height)), name, taskSize);
+                "| ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |");
+  auto measure = [&](const std::string& axis, int cells, int width, int height, int taskSize,
+                     const std::vector<std::string>& sampling) {
+    std::string samples = "0 0", name = format("sandbox_%d_%dx%d", cells, width, height);
+    if (!sampling.empty()) samples = sampling[1] + " " + sampling[2] + " contrast " + sampling[4], name += "_" + sampling[1] + sampling[2];
+    Pair p = alternate(bench, bench.writeScene(name, bench::lambertGridScene(cells, width, height)), name, taskSize, sampling);
     const int bandRows = taskSize > 0 ? int((int64_t(taskSize) * taskSize + width - 1) / width) : 0;
     const std::string rowsShown = taskSize > 0 ? format("%d (%d)", taskSize, bandRows) : "auto";
     const double wallRatio = p.sandboxed.wallSeconds / p.inProcess.wallSeconds;
     const double renderRatio = p.sandboxed.renderSeconds / p.inProcess.renderSeconds;
-    rows.push_back(format("%s,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d", axis.c_str(), width * height,
+    rows.push_back(format("%s,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%s", axis.c_str(), width * height,
                           triangles(cells).c_str(), p.inProcess.wallSeconds, p.sandboxed.wallSeconds, wallRatio,
-                          p.inProcess.renderSeconds, p.sandboxed.renderSeconds, renderRatio, bandRows));
-    bench.summary(format("| %dx%d | %s | %s | %.3f | %.3f | %.3f | %.4f | %.4f | %.3f |", width, height,
-                         triangles(cells).c_str(), rowsShown.c_str(), p.inProcess.wallSeconds, p.sandboxed.wallSeconds,
-                         wallRatio, p.inProcess.renderSeconds, p.sandboxed.renderSeconds, renderRatio));
+                          p.inProcess.renderSeconds, p.sandboxed.renderSeconds, renderRatio, bandRows, samples.c_str()));
+    bench.summary(format("| %dx%d | %s | %s | %s | %.3f | %.3f | %.3f | %.4f | %.4f | %.3f |", width, height,
+                         triangles(cells).c_str(), rowsShown.c_str(), samples.c_str(), p.inProcess.wallSeconds,
+                         p.sandboxed.wallSeconds, wallRatio, p.inProcess.renderSeconds, p.sandboxed.renderSeconds,
+                         renderRatio));
   };
-  for (int width : {160, 320, 640, 1280}) measure("resolution", 224, width, width * 9 / 16, 0);
-  for (int cells : {22, 71, 224, 707}) measure("triangles", cells, 640, 360, 0);
+  for (int width : {160, 320, 640, 1280}) measure("resolution", 224, width, width * 9 / 16, 0, {});
+  for (int cells : {22, 71, 224, 707}) measure("triangles", cells, 640, 360, 0, {});
   // Task sizes whose n x n pixels fill 1, 2, 4, ... 128 rows of 1280.
   for (int bandRows : {1, 2, 4, 8, 16, 32, 64, 128})
-    measure("band rows", 224, 1280, 720, int(std::sqrt(double(bandRows) * 1280)));
+    measure("band rows", 224, 1280, 720, int(std::sqrt(double(bandRows) * 1280)), {});
+  for (auto [mn, mx] : {std::pair<const char*, const char*>{"-2", "0"}, {"0", "2"}, {"1", "3"}})
+    measure("sampling", 224, 1280, 720, 0, {"-samples", mn, mx, "-contrast", "0.1", "0.1", "0.1", "0.1"});
   bench.writeCsv("sandbox", "axis,pixels,triangles,in_process_wall_s,sandboxed_wall_s,wall_ratio,in_process_render_s,"
-                            "sandboxed_render_s,render_ratio,band_rows",
+                            "sandboxed_render_s,render_ratio,band_rows,samples",
                  rows);
   bench.summary("");
 }
