@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cstring>
 #include <set>
+#include <vector>
 
 #include "base/files.h"
 #include "plugins/light_profile.h"
@@ -50,13 +51,22 @@ class PooledShading final : public render::SandboxedShading {
     if (width <= 0 || rows <= 0) return;
     const int height = bandHeight(sampling, launch_.shadingThreads, taskSize_);
     const int bands = (rows + height - 1) / height;
+    // Task k renders band order[k]: every `slots`-th band from each start, so that a render
+    // thread's share of tasks (TBB hands each a run of neighbouring ones) lies all over the
+    // image rather than in one region of it, whose cost may differ from the rest's; a slot's
+    // shading thread is not helped by the others. bench/scenes/aa.mi at 1280 x 720 (black
+    // above, a shaded floor below), medians of 7 alternating: `samples 1 3` 0.850 s to 0.758 s
+    // (in-process 0.788 s), `samples -2 0` 0.057 s to 0.052 s, uniform 0.058 s either way.
+    std::vector<int> order;
+    for (int start = 0; start < int(launch_.slots); ++start)
+      for (int b = start; b < bands; b += int(launch_.slots)) order.push_back(b);
     // One band a task: a render thread waits for its band while the worker renders it.
     tbb::parallel_for(
         tbb::blocked_range<int>(0, bands, 1),
         [&](const tbb::blocked_range<int>& range) {
           const uint32_t slot = uint32_t(std::max(0, tbb::this_task_arena::current_thread_index())) % launch_.slots;
-          for (int b = range.begin(); b != range.end(); ++b) {
-            const int first = b * height, last = std::min(rows, first + height);
+          for (int k = range.begin(); k != range.end(); ++k) {
+            const int first = order[size_t(k)] * height, last = std::min(rows, first + height);
             const size_t at = size_t(sampling.y0 + first) * imageWidth + sampling.x0;
             WorkerProcess::RowsOut out;
             out.rgba = pixels + 4 * at;
