@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -47,11 +48,21 @@ void sandboxCost(BenchContext& bench) {
   bench.summary("| pixels | triangles | task size (band rows) | samples | in-process wall s | sandboxed wall s | wall ratio | "
                 "in-process render s | sandboxed render s | render ratio |\n"
                 "| ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |");
+  // Each grid scene is written once, however many rows render it.
+  std::map<std::string, std::string> scenes;
+  // `minLevel` and `maxLevel` empty: the scene's own uniform `samples 0 0`; else adaptive at contrast 0.1.
   auto measure = [&](const std::string& axis, int cells, int width, int height, int taskSize,
-                     const std::vector<std::string>& sampling) {
-    std::string samples = "0 0", name = format("sandbox_%d_%dx%d", cells, width, height);
-    if (!sampling.empty()) samples = sampling[1] + " " + sampling[2] + " contrast " + sampling[4], name += "_" + sampling[1] + sampling[2];
-    Pair p = alternate(bench, bench.writeScene(name, bench::lambertGridScene(cells, width, height)), name, taskSize, sampling);
+                     const std::string& minLevel = "", const std::string& maxLevel = "") {
+    const std::string sceneName = format("sandbox_%d_%dx%d", cells, width, height);
+    auto [at, fresh] = scenes.try_emplace(sceneName);
+    if (fresh) at->second = bench.writeScene(sceneName, bench::lambertGridScene(cells, width, height));
+    std::string samples = "0 0", name = sceneName;
+    std::vector<std::string> sampling;
+    if (!minLevel.empty()) {
+      samples = minLevel + " " + maxLevel + " contrast 0.1", name += "_" + minLevel + maxLevel;
+      sampling = {"-samples", minLevel, maxLevel, "-contrast", "0.1", "0.1", "0.1", "0.1"};
+    }
+    Pair p = alternate(bench, at->second, name, taskSize, sampling);
     const int bandRows = taskSize > 0 ? int((int64_t(taskSize) * taskSize + width - 1) / width) : 0;
     const std::string rowsShown = taskSize > 0 ? format("%d (%d)", taskSize, bandRows) : "auto";
     const double wallRatio = p.sandboxed.wallSeconds / p.inProcess.wallSeconds;
@@ -64,13 +75,13 @@ void sandboxCost(BenchContext& bench) {
                          p.sandboxed.wallSeconds, wallRatio, p.inProcess.renderSeconds, p.sandboxed.renderSeconds,
                          renderRatio));
   };
-  for (int width : {160, 320, 640, 1280}) measure("resolution", 224, width, width * 9 / 16, 0, {});
-  for (int cells : {22, 71, 224, 707}) measure("triangles", cells, 640, 360, 0, {});
+  for (int width : {160, 320, 640, 1280}) measure("resolution", 224, width, width * 9 / 16, 0);
+  for (int cells : {22, 71, 224, 707}) measure("triangles", cells, 640, 360, 0);
   // Task sizes whose n x n pixels fill 1, 2, 4, ... 128 rows of 1280.
   for (int bandRows : {1, 2, 4, 8, 16, 32, 64, 128})
-    measure("band rows", 224, 1280, 720, int(std::sqrt(double(bandRows) * 1280)), {});
-  for (auto [mn, mx] : {std::pair<const char*, const char*>{"-2", "0"}, {"0", "2"}, {"1", "3"}})
-    measure("sampling", 224, 1280, 720, 0, {"-samples", mn, mx, "-contrast", "0.1", "0.1", "0.1", "0.1"});
+    measure("band rows", 224, 1280, 720, int(std::sqrt(double(bandRows) * 1280)));
+  for (auto [minLevel, maxLevel] : {std::pair<const char*, const char*>{"-2", "0"}, {"0", "2"}, {"1", "3"}})
+    measure("sampling", 224, 1280, 720, 0, minLevel, maxLevel);
   bench.writeCsv("sandbox", "axis,pixels,triangles,in_process_wall_s,sandboxed_wall_s,wall_ratio,in_process_render_s,"
                             "sandboxed_render_s,render_ratio,band_rows,samples",
                  rows);

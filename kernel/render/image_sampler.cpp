@@ -427,15 +427,15 @@ class AdaptiveSampler : private LatticeLayout {
         }
         fresh.swap(next);
       }
-      // The split cells' quarters, in order: the cells of one lattice row of this level share
-      // their upper quarters' row, then their lower quarters'.
       // Where nothing was split and nothing is to be filled (the `min` cells of a pixel
       // filtered from its corners), the row is done: most rows of most images.
       finer.clear();
       const bool fillUnsplit = !(fromCorners_ && s == cell_);
       if (splits == 0 && !fillUnsplit) break;
+      // The split cells' quarters, in order: the cells of one lattice row of this level share
+      // their upper quarters' row, then their lower quarters'.
       const int h = s / 2;
-      const uint8_t* isSplit = split.data();
+      const uint8_t* isSplit = split.data();  // read once, not through the thread_local at every cell
       for (size_t first = 0; first < cells.size();) {
         const int row = keyJ(cells[first]);
         size_t last = first;
