@@ -12,6 +12,9 @@
 // treats every byte the worker writes as untrusted.
 #pragma once
 
+#include <sys/mman.h>
+
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -66,6 +69,7 @@ struct WorkerChannel {
   render::ViewOverrides overrides;  // what shading sees of the command line (state->options, the camera)
   render::SamplingSettings sampling;  // the image's window, samples and filter
   uint32_t wantDepth;                 // 1: the bands' depths too
+  uint32_t bandPixels;                // the most pixels a band has: see mapBandPages
   int32_t verbosity;
   uint64_t addressSpaceLimit;  // bytes of address space the worker may add after start-up; 0: none
   uint64_t snapshotOffset, snapshotSize;    // the scene snapshot (.mi text), in this block
@@ -115,6 +119,19 @@ static_assert(std::is_trivially_default_constructible_v<JobSlot>,
 static_assert(std::is_standard_layout_v<SleeperWord> && std::atomic<uint32_t>::is_always_lock_free &&
                   std::atomic<uint64_t>::is_always_lock_free && std::atomic<int32_t>::is_always_lock_free,
               "the channel's atomics must work across processes");
+
+// Maps the pages of `slot` that a band of `pixels` pixels writes (r g b a, then with `depth`
+// one depth each) in one system call, in the host and in the worker before their first band:
+// each page's first touch would otherwise fault on its own, in both processes, and a fault
+// costs about 11 us on this machine (`samples -2 -2` at 1280 x 720, bands of 64 rows: 1.3 MB
+// a slot, 3.7 ms of the worker's first band and 2 ms of the host's copy of it). A kernel
+// without MADV_POPULATE_WRITE (before Linux 5.14) leaves them to fault as before.
+inline void mapBandPages(JobSlot& slot, size_t pixels, bool depth) {
+  const size_t bytes = std::min(pixels, size_t(kMaxJobPixels)) * (depth ? kPixelFloats : 4) * sizeof(float);
+  const auto first = reinterpret_cast<uintptr_t>(slot.pixels) / 4096 * 4096;
+  const auto end = (reinterpret_cast<uintptr_t>(slot.pixels) + bytes + 4095) / 4096 * 4096;
+  if (bytes > 0) madvise(reinterpret_cast<void*>(first), end - first, MADV_POPULATE_WRITE);
+}
 
 // Host and worker must come from one build: the sizes of the block's parts say so.
 constexpr uint32_t kChannelLayout = uint32_t(sizeof(WorkerChannel) * 131 + sizeof(JobSlot));

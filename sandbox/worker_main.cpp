@@ -19,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "base/cache_line_allocator.h"
+#include "base/huge_page_allocator.h"
 #include "cmd/geometry_shaders.h"
 #include "cmd/session.h"
 #include "mi/echo_writer.h"
@@ -234,7 +234,11 @@ void renderJob(WorkerChannel& channel, uint32_t slot, const render::SamplingSett
   // lines, which the host read last, would each wait for the line to come back from its
   // core, and shading would stall behind them (measured: one thread's render of the
   // benchmark scene 0.72 s before, 0.63 s after, 0.56 s in-process).
-  thread_local sandray::PerThreadVector<float> rgba, depth;
+  // On a huge page at least (a fault each 4 KB otherwise: 3.6 ms of the first band of
+  // `samples -2 -2` at 1280 x 720, whose bands of 64 rows take 1.3 MB).
+  thread_local std::vector<float, HugePageAllocator<float>> rgba, depth;
+  constexpr size_t kHugePageFloats = HugePageAllocator<float>::kHugePage / sizeof(float);
+  rgba.reserve(std::max(4 * pixels, kHugePageFloats));
   rgba.resize(4 * pixels);
   depth.resize(wantDepth ? pixels : 0);
   renderer.renderRows(sampling, first, last, rgba.data(), wantDepth ? depth.data() : nullptr, &job.progress);
@@ -322,6 +326,9 @@ int main(int argc, char** argv) {
   if (!inBlock(channel.snapshotOffset, channel.snapshotSize) || !inBlock(channel.readableOffset, channel.readableSize))
     return setupFailed(channel, "the channel block is malformed");
   channel.violation.store(-1);
+  if (!channel.callOnly)
+    for (uint32_t i = 0; i < channel.slotCount; ++i)
+      mapBandPages(jobSlot(channel, i), channel.bandPixels, channel.wantDepth != 0);
 
   // 1. While this is the only thread: no network, and the file system read-only beneath the given folders.
   std::vector<std::string> readable;

@@ -119,8 +119,12 @@ bool WorkerProcess::spawn(const WorkerLaunch& launch, WorkerFailure& failure) {
   c.slotCount = slots_;
   c.shadingThreads = shadingThreads_;
   // The block is fresh from ftruncate, all zero: the slots' words start at 0 as they are,
-  // and their pixel arrays stay untouched pages until a band is written there.
-  for (uint32_t i = 0; i < slots_; ++i) new (&jobSlot(c, i)) JobSlot;
+  // and of their pixel arrays only the pages a band writes are mapped.
+  c.bandPixels = uint32_t(std::clamp(launch.bandPixels, 0, kMaxJobPixels));
+  for (uint32_t i = 0; i < slots_; ++i) {
+    new (&jobSlot(c, i)) JobSlot;
+    if (!launch.callOnly) mapBandPages(jobSlot(c, i), c.bandPixels, launch.wantDepth);
+  }
   c.failedSlot.store(-1);
   c.magic = kChannelMagic;
   c.protocol = kChannelProtocol;

@@ -38,6 +38,7 @@ struct WorkerLaunch {
   std::chrono::milliseconds setupTimeout{60000};
   uint32_t slots = 1;           // render threads of the host
   uint32_t shadingThreads = 1;  // threads of the worker, each serving every shadingThreads-th slot
+  int bandPixels = 0;           // the most pixels a band has (0: none); their slot pages are mapped at the start
   bool callOnly = false;  // a worker for one `call` statement (at the end of the snapshot)
   std::string geometryInstance;  // with callOnly: run this instance's geometry shader instead
   size_t resultCapacity = 0;     // bytes it may write of what that shader made

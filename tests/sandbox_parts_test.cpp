@@ -1,9 +1,13 @@
 // The sandbox's parts that need no worker: which libraries are trusted, reading a library's
 // exported names without loading it (malformed files included), the scene snapshot a
 // worker reads (tags kept across deleted elements, object geometry left out), and the
-// futex words that wake a sleeping peer only when it sleeps, and the check of the values a
-// worker hands back; and one worker started directly, to fail its start within a test's time.
+// futex words that wake a sleeping peer only when it sleeps, the check of the values a
+// worker hands back and the slot pages mapped ahead of a band; and one worker started
+// directly, to fail its start within a test's time.
 #include <gtest/gtest.h>
+
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <algorithm>
 
@@ -17,6 +21,7 @@
 #include "sandbox/band_values.h"
 #include "sandbox/futex_word.h"
 #include "sandbox/scene_snapshot.h"
+#include "sandbox/worker_channel.h"
 #include "sandbox/worker_pool.h"
 #include "sandbox/worker_process.h"
 #include "test_support.h"
@@ -203,6 +208,38 @@ TEST(BandValues, OnlyFiniteValuesReachTheImage) {
   // Without depth, only colours are read and counted.
   std::vector<float> alone(size_t(4) * stride * rows);
   EXPECT_EQ(sandray::sandbox::copyCheckedBand(slot.data(), width, rows, alone.data(), nullptr, stride), 3u);
+}
+
+// The pages of a job slot that a band writes are mapped before the first band, and no more:
+// those of 64 rows of 1280 pixels, without and then with their depths.
+TEST(BandPages, ThePagesABandWritesAreMappedAheadAndNoOthers) {
+  const size_t bytes = sizeof(sandray::sandbox::JobSlot), page = size_t(sysconf(_SC_PAGESIZE));
+  const int fd = memfd_create("job_slot", MFD_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(ftruncate(fd, off_t(bytes)), 0);
+  void* block = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+  close(fd);
+  ASSERT_NE(block, MAP_FAILED);
+  auto* slot = new (block) sandray::sandbox::JobSlot;
+  const size_t pixels = 64 * 1280;
+  const auto start = reinterpret_cast<uintptr_t>(slot->pixels);
+  // Whether the page holding byte `offset` of the slot's pixels is in memory.
+  auto mapped = [&](size_t offset) {
+    unsigned char in = 0;
+    const uintptr_t at = (start + offset) / page * page;
+    EXPECT_EQ(mincore(reinterpret_cast<void*>(at), page, &in), 0);
+    return (in & 1) != 0;
+  };
+  const size_t colours = pixels * 4 * sizeof(float), withDepth = pixels * 5 * sizeof(float);
+  EXPECT_FALSE(mapped(colours / 2));
+  sandray::sandbox::mapBandPages(*slot, pixels, false);
+  for (size_t offset = 0; offset < colours; offset += page) EXPECT_TRUE(mapped(offset)) << offset;
+  EXPECT_TRUE(mapped(colours - 1));
+  EXPECT_FALSE(mapped(colours + page));
+  sandray::sandbox::mapBandPages(*slot, pixels, true);
+  EXPECT_TRUE(mapped(withDepth - 1));
+  EXPECT_FALSE(mapped(withDepth + page));
+  munmap(block, bytes);
 }
 
 // A library whose constructors never return (a licence check waiting for a server, say) is

@@ -88,6 +88,10 @@ class LatticeRows {
     int rows = lastRow - base_ + 1;
     if (rows <= rows_) return;
     rows_ = rows;
+    // One huge page at least: a smaller lattice would take a page fault per 4 KB, each some
+    // microseconds here (a sandbox worker's bands of `samples -2 0` at 1280 wide, 1.8 MB:
+    // 5 ms of its first band's 6.6 ms).
+    colors_.reserve(std::max(colors_.capacity(), kMinColors));
     colors_.resize(size_t(rows_) * width_ * kSampleValues);
     states_.resize(size_t(rows_) * width_, kEmpty);
   }
@@ -102,6 +106,7 @@ class LatticeRows {
 
  private:
   using Colors = std::vector<float, UninitializedHugePages<float>>;  // written before read: not zeroed
+  static constexpr size_t kMinColors = HugePageAllocator<float>::kHugePage / sizeof(float);
   struct Spare {
     Colors colors;
     std::vector<uint8_t> states;
