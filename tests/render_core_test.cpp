@@ -1,12 +1,15 @@
 // Camera rays, pixel filters and sample random numbers against closed forms; the progress
-// bar; the per-thread vectors that share no cache line with anything else, and the large
-// buffers mapped for huge pages.
+// bar; the per-thread vectors that share no cache line with anything else (their large blocks
+// paged in ahead), and the large buffers mapped for huge pages.
 #include <gtest/gtest.h>
+
+#include <sys/mman.h>
 
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "base/cache_line_allocator.h"
 #include "base/huge_page_allocator.h"
@@ -212,6 +215,22 @@ TEST(CacheLineAllocator, BlocksStartOnALineAndShareNoLineWithOtherAllocations) {
   PerThreadVector<int> scratch(5, 7);
   EXPECT_EQ(reinterpret_cast<uintptr_t>(scratch.data()) % kCacheLine, 0u);
   EXPECT_EQ(scratch[4], 7);
+}
+
+// A large block's pages are in memory as it is handed out, before anything is written to
+// them: 8 MB, which the heap maps afresh, so its pages cannot be left over from earlier blocks.
+TEST(CacheLineAllocator, LargeBlocksArePagedInAhead) {
+  CacheLineAllocator<char> chars;
+  constexpr size_t kBytes = size_t(8) << 20, kPage = 4096;
+  char* block = chars.allocate(kBytes);
+  const uintptr_t first = (reinterpret_cast<uintptr_t>(block) + kPage - 1) / kPage * kPage;
+  const size_t pages = (reinterpret_cast<uintptr_t>(block) + kBytes - first) / kPage;
+  std::vector<unsigned char> resident(pages);
+  ASSERT_EQ(mincore(reinterpret_cast<void*>(first), pages * kPage, resident.data()), 0);
+  size_t in = 0;
+  for (unsigned char r : resident) in += r & 1;
+  EXPECT_EQ(in, pages);
+  chars.deallocate(block, kBytes);
 }
 
 // Large blocks start on a huge-page boundary (so the kernel can back them with huge pages),

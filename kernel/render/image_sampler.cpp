@@ -88,11 +88,12 @@ class LatticeRows {
     int rows = lastRow - base_ + 1;
     if (rows <= rows_) return;
     rows_ = rows;
-    // One huge page at least: a smaller lattice would take a page fault per 4 KB, each some
-    // microseconds here (a sandbox worker's bands of `samples -2 0` at 1280 wide, 1.8 MB:
-    // 5 ms of its first band's 6.6 ms).
+    // One huge page at least, for the colours and the states: a smaller lattice would take a
+    // page fault per 4 KB, each some microseconds here (a sandbox worker's bands of `samples
+    // -2 0` at 1280 wide, 1.8 MB: 5 ms of its first band's 6.6 ms).
     colors_.reserve(std::max(colors_.capacity(), kMinColors));
     colors_.resize(size_t(rows_) * width_ * kSampleValues);
+    states_.reserve(std::max(states_.capacity(), HugePageAllocator<uint8_t>::kHugePage));
     states_.resize(size_t(rows_) * width_, kEmpty);
   }
   void dropBelow(int row) {
@@ -106,10 +107,11 @@ class LatticeRows {
 
  private:
   using Colors = std::vector<float, UninitializedHugePages<float>>;  // written before read: not zeroed
+  using States = std::vector<uint8_t, HugePageAllocator<uint8_t>>;
   static constexpr size_t kMinColors = HugePageAllocator<float>::kHugePage / sizeof(float);
   struct Spare {
     Colors colors;
-    std::vector<uint8_t> states;
+    States states;
   };
   static Spare& spare() {
     thread_local Spare kept;
@@ -120,7 +122,7 @@ class LatticeRows {
   bool reuse_;
   int base_ = 0, rows_ = 0;
   Colors colors_;
-  std::vector<uint8_t> states_;
+  States states_;
 };
 
 // Where the lattice's points and cells lie for a window's settings, and which lattice rows a
