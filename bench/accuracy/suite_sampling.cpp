@@ -55,7 +55,7 @@ std::vector<LevelCosts> uniformLevelCosts(const std::vector<Measured>& uniform, 
   return levels;
 }
 
-// The oracle's lines of the summary and rows of aa.csv: the least time any choice of a uniform
+// The oracle's lines of the summary and CSV rows: the least time any choice of a uniform
 // level per pixel needs to reach uniform 16's error (see level_oracle.h), from each first level.
 // `empty`: uniform 16 on the scene with nothing but its camera and light, for the cost of a
 // sample where nothing is hit.
@@ -66,7 +66,8 @@ void levelOracle(BenchContext& bench, const std::vector<Measured>& uniform, cons
   double covered = 0;
   for (int y = 0; y < ref.height; ++y)
     for (int x = 0; x < ref.width; ++x) covered += coverage.emplace_back(std::clamp(ref.at(x, y)[3], 0.0f, 1.0f));
-  const double samples16 = 16.0 * kAaPixels, missSeconds = empty.renderSeconds / samples16;
+  const double pixels = double(ref.width) * ref.height;
+  const double samples16 = 16.0 * pixels, missSeconds = empty.renderSeconds / samples16;
   const double hitSeconds = std::max(0.0, uniform[2].renderSeconds - empty.renderSeconds) / (16.0 * covered);
   std::vector<LevelCosts> levels = uniformLevelCosts(uniform, ref, coverage, missSeconds, hitSeconds);
   double target = 0;
@@ -84,7 +85,7 @@ void levelOracle(BenchContext& bench, const std::vector<Measured>& uniform, cons
       spp += c.shareAtLevel[l] * double(1 << (2 * l));
       shares += format("%s%.1f%% %d", shares.empty() ? "" : ", ", 100 * c.shareAtLevel[l], 1 << (2 * l));
     }
-    const double rmse = std::sqrt(c.squaredError / (3.0 * kAaPixels));
+    const double rmse = std::sqrt(c.squaredError / (3.0 * pixels));
     rows.push_back(format("oracle %zu..3,-,-,%.2f,%.5f,%.6f,-", first, spp, c.seconds, rmse));
     bench.summary(format("- from %d sample%s a pixel: %.3f s, **%.2fx** uniform 16's time, with %.2f samples per pixel "
                          "(pixels given %s samples)", 1 << (2 * first), first ? "s" : "", c.seconds,
@@ -169,6 +170,15 @@ void equalRmseSummary(BenchContext& bench, const std::string& what, const Measur
                          uniform16Rmse));
 }
 
+// Uniform 16 on the aa scene with nothing but its camera and light (for the oracle's price of a
+// sample that hits nothing), with `extraArgs`.
+RenderJob emptiedScene(BenchContext& bench, const std::string& name, const std::vector<std::string>& extraArgs) {
+  RenderJob job{bench.variant("aa.mi", "\"cam_i\" \"lamp_i\" \"bars_i\" \"floor_i\"", "\"cam_i\" \"lamp_i\""), name,
+                {"-samples", "2", "2"}};
+  job.args.insert(job.args.end(), extraArgs.begin(), extraArgs.end());
+  return job;
+}
+
 // An anti-aliasing part's settings and their render jobs, named `prefix` and the setting.
 struct AaGrid {
   std::string scene, prefix;
@@ -240,8 +250,7 @@ void antiAliasing(BenchContext& bench) {
     }
   }
   std::vector<RenderJob> jobs = grid.jobs;
-  jobs.push_back({bench.variant("aa.mi", "\"cam_i\" \"lamp_i\" \"bars_i\" \"floor_i\"", "\"cam_i\" \"lamp_i\""), "aa_empty",
-                  {"-samples", "2", "2"}});
+  jobs.push_back(emptiedScene(bench, "aa_empty", {}));
   const std::vector<Measured> measured = bench.renderRounds(jobs);
 
   bench.summary(format("### Anti-aliasing (`bench/scenes/aa.mi`, %d x %d, box filter; reference: 1024 jittered samples per "
@@ -266,12 +275,14 @@ void antiAliasingLarge(BenchContext& bench) {
   constexpr int kWidth = 1920, kHeight = 1440;
   AaGrid grid{bench.scene("aa.mi"), "aa_large_", {"-resolution", std::to_string(kWidth), std::to_string(kHeight)}, {}, {}};
   const Measured reference = aaReference(bench, grid.scene, kWidth, kHeight, "aa_large_reference");
-  for (int level : {1, 2}) grid.add(false, level, level, "-");
+  for (int level = 0; level <= 3; ++level) grid.add(false, level, level, "-");
   const std::pair<int, int> ranges[] = {{1, 2}, {0, 3}, {1, 3}};
   const std::vector<const char*> contrasts[] = {{"0.1", "0.05"}, {"0.2", "0.1"}, {"0.5", "0.2"}};
   for (size_t r = 0; r < std::size(ranges); ++r)
     for (const char* contrast : contrasts[r]) grid.add(false, ranges[r].first, ranges[r].second, contrast);
-  const std::vector<Measured> measured = bench.renderRounds(grid.jobs);
+  std::vector<RenderJob> jobs = grid.jobs;
+  jobs.push_back(emptiedScene(bench, "aa_large_empty", grid.extraArgs));
+  const std::vector<Measured> measured = bench.renderRounds(jobs);
 
   bench.summary(format("### Anti-aliasing at %d x %d (`bench/scenes/aa.mi`, box filter; reference: 1024 jittered samples "
                        "per pixel)\n",
@@ -279,6 +290,8 @@ void antiAliasingLarge(BenchContext& bench) {
   AaTable table = tabulateAa(bench, grid, measured, reference.image, kWidth * kHeight);
   equalRmseSummary(bench, format("At %d x %d", kWidth, kHeight), measured[table.uniform16[false].first],
                    table.uniform16[false].second, table.curves[false]);
+  const std::vector<Measured> uniform(measured.begin(), measured.begin() + 4);
+  levelOracle(bench, uniform, measured.back(), reference, table.rows);
   bench.writeCsv("aa_large", "method,samples,contrast,spp,render_s,rmse,max_error", table.rows);
 }
 
