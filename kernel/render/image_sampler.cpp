@@ -214,8 +214,11 @@ class AdaptiveSampler : private LatticeLayout {
     // median of 7: 64 rows 0.146 s, 128 rows 0.139 s, 256 rows 0.137 s, 512 rows 0.134 s with
     // `samples 1 3`; 0.057 s to 0.049 s with `samples 0 2`), at least 64 rows, and no more than
     // an eighth of the window, whose progress is shown band by band. Memory stays a strip of
-    // the image. Even, so both halves of a band are the same size.
-    constexpr size_t kBandBytes = size_t(32) << 20;
+    // the image. Even, so both halves of a band are the same size. 64 MB rather than 32: at
+    // level 3 a lattice row of a 1920-wide image takes 322 KB, and bands of 13 pixel rows
+    // waited more than they worked (`samples 0 3` at 1920 x 1440, medians of 5 alternating,
+    // with the filter's finer tasks below: 1.212 s at 32 MB, 1.153 s at 64, 1.149 s at 128).
+    constexpr size_t kBandBytes = size_t(64) << 20;
     const size_t rowBytes = size_t(nx_) * (kSampleValues * sizeof(float) + 1);
     const int rows = std::min(int(std::clamp<size_t>(kBandBytes / rowBytes, 64, 512)), std::max(64, (windowY_ + 7) / 8));
     int band = std::max(8, (rows + cell_ - 1) / cell_);
@@ -254,7 +257,10 @@ class AdaptiveSampler : private LatticeLayout {
       int readyRows = nextPixelRow;
       while (readyRows < pixelRows && lastRowFor(readyRows) <= finalRow) ++readyRows;
       if (fromCorners_) fillWhereReadInParallel(nextPixelRow, readyRows);
-      tbb::parallel_for(tbb::blocked_range<int>(nextPixelRow, readyRows, kFilterChunk), [&](const tbb::blocked_range<int>& r) {
+      // A narrow filter's rows are independent: a row a task, or a band of fewer pixel rows than
+      // a chunk is filtered by one thread while the others wait (1.278 s to 1.212 s above).
+      const int grain = wideFilter() ? kFilterChunk : 1;
+      tbb::parallel_for(tbb::blocked_range<int>(nextPixelRow, readyRows, grain), [&](const tbb::blocked_range<int>& r) {
         const size_t first = size_t(settings_.y0 + r.begin()) * imageWidth + settings_.x0;
         filterRows(r.begin(), r.end(), pixels + 4 * first, depth ? depth + first : nullptr, size_t(imageWidth));
         for (int p = r.begin(); progress && p < r.end(); ++p) progress->advance();
@@ -632,6 +638,9 @@ class AdaptiveSampler : private LatticeLayout {
     }
   }
 
+  // Whether the filter reaches past a pixel's own points: filterRows then sums in two passes.
+  bool wideFilter() const { return int(tapsY_.size()) > side_ || int(tapsX_.size()) > side_; }
+
   // Pixel rows [first, last) into `rgba` (4 floats a pixel of the window's rows, rows
   // `stride` pixels apart) and `depth` (1), if not null. A filter wider than a pixel is
   // applied in two passes, along the lattice rows and then down the columns: its taps cost
@@ -639,7 +648,7 @@ class AdaptiveSampler : private LatticeLayout {
   // 80 instead of 256). Each lattice row's pass depends on that row alone, so the image does
   // not depend on how the rows are cut into chunks or bands.
   void filterRows(int first, int last, float* rgba, float* depth, size_t stride) {
-    const bool wide = int(tapsY_.size()) > side_ || int(tapsX_.size()) > side_;
+    const bool wide = wideFilter();
     for (int p = first; p < last; p += wide ? kFilterChunk : last - first) {
       const int end = wide ? std::min(last, p + kFilterChunk) : last;
       float* out = rgba + 4 * stride * (p - first);
