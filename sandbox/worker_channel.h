@@ -12,14 +12,13 @@
 // treats every byte the worker writes as untrusted.
 #pragma once
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
 
+#include "base/map_ahead.h"
 #include "render/image_sampler.h"
 #include "render/render_settings.h"
 #include "sandbox/futex_word.h"
@@ -28,7 +27,7 @@ namespace sandray::sandbox {
 
 constexpr uint32_t kChannelMagic = 0x4b575253;  // "SRWK"
 constexpr uint32_t kChannelProtocol = 2;
-constexpr int kMaxJobPixels = 262144;  // a slot's pixels (its pages cost only once a band uses them)
+constexpr int kMaxJobPixels = 262144;  // a slot's pixels (only the pages a band writes are mapped)
 constexpr int kMaxBreadcrumbs = 1024;
 constexpr int kMaxQuarantined = 64;
 constexpr int kMaxSlots = 2048;  // render threads: -threads is at most 1024, sampled on two each
@@ -121,16 +120,12 @@ static_assert(std::is_standard_layout_v<SleeperWord> && std::atomic<uint32_t>::i
               "the channel's atomics must work across processes");
 
 // Maps the pages of `slot` that a band of `pixels` pixels writes (r g b a, then with `depth`
-// one depth each) in one system call, in the host and in the worker before their first band:
-// each page's first touch would otherwise fault on its own, in both processes, and a fault
-// costs about 11 us on this machine (`samples -2 -2` at 1280 x 720, bands of 64 rows: 1.3 MB
-// a slot, 3.7 ms of the worker's first band and 2 ms of the host's copy of it). A kernel
-// without MADV_POPULATE_WRITE (before Linux 5.14) leaves them to fault as before.
+// one depth each), in the host and in the worker before their first band (map_ahead.h): each
+// page's first touch would otherwise fault on its own, in both processes (`samples -2 -2` at
+// 1280 x 720, bands of 64 rows: 1.3 MB a slot, 3.7 ms of the worker's first band and 2 ms of
+// the host's copy of it).
 inline void mapBandPages(JobSlot& slot, size_t pixels, bool depth) {
-  const size_t bytes = std::min(pixels, size_t(kMaxJobPixels)) * (depth ? kPixelFloats : 4) * sizeof(float);
-  const auto first = reinterpret_cast<uintptr_t>(slot.pixels) / 4096 * 4096;
-  const auto end = (reinterpret_cast<uintptr_t>(slot.pixels) + bytes + 4095) / 4096 * 4096;
-  if (bytes > 0) madvise(reinterpret_cast<void*>(first), end - first, MADV_POPULATE_WRITE);
+  mapPagesAhead(slot.pixels, std::min(pixels, size_t(kMaxJobPixels)) * (depth ? kPixelFloats : 4) * sizeof(float));
 }
 
 // Host and worker must come from one build: the sizes of the block's parts say so.

@@ -240,6 +240,7 @@ void renderJob(WorkerChannel& channel, uint32_t slot, const render::SamplingSett
   constexpr size_t kHugePageFloats = HugePageAllocator<float>::kHugePage / sizeof(float);
   rgba.reserve(std::max(4 * pixels, kHugePageFloats));
   rgba.resize(4 * pixels);
+  if (wantDepth) depth.reserve(std::max(pixels, kHugePageFloats));
   depth.resize(wantDepth ? pixels : 0);
   renderer.renderRows(sampling, first, last, rgba.data(), wantDepth ? depth.data() : nullptr, &job.progress);
   std::memcpy(job.pixels, rgba.data(), rgba.size() * sizeof(float));

@@ -38,7 +38,8 @@ class PooledShading final : public render::SandboxedShading {
     launch_.slots = uint32_t(std::clamp(renderThreads, 1, kMaxSlots));
     launch_.shadingThreads = uint32_t(std::clamp(threads, 1, int(launch_.slots)));
     const render::SamplingSettings& s = launch_.sampling;
-    launch_.bandPixels = bandHeight(s, launch_.shadingThreads, taskSize_) * std::max(0, s.x1 - s.x0);
+    launch_.bandPixels =
+        std::min(bandHeight(s, launch_.shadingThreads, taskSize_), std::max(0, s.y1 - s.y0)) * std::max(0, s.x1 - s.x0);
   }
 
   // Starts the worker. False after reporting when it cannot start (twice).

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -13,6 +14,7 @@
 
 #include "base/cache_line_allocator.h"
 #include "base/huge_page_allocator.h"
+#include "map_ahead_support.h"
 #include "render/camera_model.h"
 #include "render/pixel_filter.h"
 #include "render/progress_bar.h"
@@ -218,13 +220,16 @@ TEST(CacheLineAllocator, BlocksStartOnALineAndShareNoLineWithOtherAllocations) {
 }
 
 // A large block's pages are in memory as it is handed out, before anything is written to
-// them: 8 MB, which the heap maps afresh, so its pages cannot be left over from earlier blocks.
+// them: 64 MB, more than the C library ever takes from its heap instead of mapping afresh
+// (its threshold grows to 32 MB at most), so its pages cannot be left over from earlier blocks.
 TEST(CacheLineAllocator, LargeBlocksArePagedInAhead) {
+  if (!sandray::test::kernelMapsPagesAhead()) GTEST_SKIP() << "this kernel has no MADV_POPULATE_WRITE (Linux 5.14)";
   CacheLineAllocator<char> chars;
-  constexpr size_t kBytes = size_t(8) << 20, kPage = 4096;
+  constexpr size_t kBytes = size_t(64) << 20;
+  const size_t kPage = size_t(sysconf(_SC_PAGESIZE));
   char* block = chars.allocate(kBytes);
-  const uintptr_t first = (reinterpret_cast<uintptr_t>(block) + kPage - 1) / kPage * kPage;
-  const size_t pages = (reinterpret_cast<uintptr_t>(block) + kBytes - first) / kPage;
+  const uintptr_t first = reinterpret_cast<uintptr_t>(block) / kPage * kPage;
+  const size_t pages = (reinterpret_cast<uintptr_t>(block) + kBytes + kPage - 1) / kPage - first / kPage;
   std::vector<unsigned char> resident(pages);
   ASSERT_EQ(mincore(reinterpret_cast<void*>(first), pages * kPage, resident.data()), 0);
   size_t in = 0;

@@ -24,6 +24,7 @@
 #include "sandbox/worker_channel.h"
 #include "sandbox/worker_pool.h"
 #include "sandbox/worker_process.h"
+#include "map_ahead_support.h"
 #include "test_support.h"
 
 namespace sandray::test {
@@ -211,8 +212,16 @@ TEST(BandValues, OnlyFiniteValuesReachTheImage) {
 }
 
 // The pages of a job slot that a band writes are mapped before the first band, and no more:
-// those of 64 rows of 1280 pixels, without and then with their depths.
+// those of 64 rows of 1280 pixels, without and then with their depths. (mincore says which
+// pages of the shared memory exist, which is what the host's call makes; the worker's maps
+// the same pages into its own process.)
 TEST(BandPages, ThePagesABandWritesAreMappedAheadAndNoOthers) {
+  if (!sandray::test::kernelMapsPagesAhead()) GTEST_SKIP() << "this kernel has no MADV_POPULATE_WRITE (Linux 5.14)";
+  std::ifstream shmemHugePages("/sys/kernel/mm/transparent_hugepage/shmem_enabled");
+  std::string setting;
+  std::getline(shmemHugePages, setting);
+  if (setting.find("[never]") == std::string::npos && setting.find("[deny]") == std::string::npos && !setting.empty())
+    GTEST_SKIP() << "shared memory may take huge pages here (" << setting << "): a page holds more than the band";
   const size_t bytes = sizeof(sandray::sandbox::JobSlot), page = size_t(sysconf(_SC_PAGESIZE));
   const int fd = memfd_create("job_slot", MFD_CLOEXEC);
   ASSERT_GE(fd, 0);
