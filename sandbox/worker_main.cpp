@@ -234,13 +234,12 @@ void renderJob(WorkerChannel& channel, uint32_t slot, const render::SamplingSett
   // lines, which the host read last, would each wait for the line to come back from its
   // core, and shading would stall behind them (measured: one thread's render of the
   // benchmark scene 0.72 s before, 0.63 s after, 0.56 s in-process).
-  // On a huge page at least (a fault each 4 KB otherwise: 3.6 ms of the first band of
-  // `samples -2 -2` at 1280 x 720, whose bands of 64 rows take 1.3 MB).
+  // On a huge page at least (3.6 ms of page faults in the first band of `samples -2 -2` at
+  // 1280 x 720 otherwise, whose bands of 64 rows take 1.3 MB).
   thread_local std::vector<float, HugePageAllocator<float>> rgba, depth;
-  constexpr size_t kHugePageFloats = HugePageAllocator<float>::kHugePage / sizeof(float);
-  rgba.reserve(std::max(4 * pixels, kHugePageFloats));
+  reserveAHugePage(rgba);
   rgba.resize(4 * pixels);
-  if (wantDepth) depth.reserve(std::max(pixels, kHugePageFloats));
+  if (wantDepth) reserveAHugePage(depth);
   depth.resize(wantDepth ? pixels : 0);
   renderer.renderRows(sampling, first, last, rgba.data(), wantDepth ? depth.data() : nullptr, &job.progress);
   std::memcpy(job.pixels, rgba.data(), rgba.size() * sizeof(float));

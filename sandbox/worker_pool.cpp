@@ -34,12 +34,12 @@ class PooledShading final : public render::SandboxedShading {
  public:
   PooledShading(WorkerPool& pool, WorkerLaunch launch, int threads, int renderThreads, int taskSize,
                 std::chrono::nanoseconds deadline, Messages& messages)
-      : pool_(pool), launch_(std::move(launch)), taskSize_(taskSize), deadline_(deadline), messages_(messages) {
+      : pool_(pool), launch_(std::move(launch)), deadline_(deadline), messages_(messages) {
     launch_.slots = uint32_t(std::clamp(renderThreads, 1, kMaxSlots));
     launch_.shadingThreads = uint32_t(std::clamp(threads, 1, int(launch_.slots)));
     const render::SamplingSettings& s = launch_.sampling;
-    launch_.bandPixels =
-        std::min(bandHeight(s, launch_.shadingThreads, taskSize_), std::max(0, s.y1 - s.y0)) * std::max(0, s.x1 - s.x0);
+    bandRows_ = bandHeight(s, launch_.shadingThreads, taskSize);
+    launch_.bandPixels = std::min(bandRows_, std::max(0, s.y1 - s.y0)) * std::max(0, s.x1 - s.x0);
   }
 
   // Starts the worker. False after reporting when it cannot start (twice).
@@ -52,7 +52,7 @@ class PooledShading final : public render::SandboxedShading {
     const render::SamplingSettings& sampling = launch_.sampling;
     const int width = sampling.x1 - sampling.x0, rows = sampling.y1 - sampling.y0;
     if (width <= 0 || rows <= 0) return;
-    const int height = bandHeight(sampling, launch_.shadingThreads, taskSize_);
+    const int height = bandRows_;
     const int bands = (rows + height - 1) / height;
     // Task k renders band order[k]: every `slots`-th band from each start, so that a render
     // thread's share of tasks (TBB hands each a run of neighbouring ones) lies all over the
@@ -200,7 +200,7 @@ class PooledShading final : public render::SandboxedShading {
 
   WorkerPool& pool_;
   WorkerLaunch launch_;
-  int taskSize_;  // the scene's or the command line's task size; 0: bandHeight's own choice
+  int bandRows_ = 1;  // bandHeight's, for the scene's or the command line's task size
   std::chrono::nanoseconds deadline_;
   Messages& messages_;
   std::mutex lifecycle_;  // worker_ and everything below

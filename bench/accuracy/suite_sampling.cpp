@@ -57,10 +57,13 @@ std::vector<LevelCosts> uniformLevelCosts(const std::vector<Measured>& uniform, 
 
 // The oracle's lines of the summary and CSV rows: the least time any choice of a uniform
 // level per pixel needs to reach uniform 16's error (see level_oracle.h), from each first level.
-// `empty`: uniform 16 on the scene with nothing but its camera and light, for the cost of a
-// sample where nothing is hit.
-void levelOracle(BenchContext& bench, const std::vector<Measured>& uniform, const Measured& empty,
-                 const Measured& reference, std::vector<std::string>& rows) {
+// `measured`: a part's renders (AaGrid::render), uniform levels 0 to 3 first and, last, uniform
+// 16 on the scene with nothing but its camera and light, for the cost of a sample where nothing
+// is hit.
+void levelOracle(BenchContext& bench, const std::vector<Measured>& measured, const Measured& reference,
+                 std::vector<std::string>& rows) {
+  const std::vector<Measured> uniform(measured.begin(), measured.begin() + 4);
+  const Measured& empty = measured.back();
   const Image ref = readImage(reference.image);
   std::vector<double> coverage;  // the reference's alpha, pixel by pixel
   double covered = 0;
@@ -170,15 +173,6 @@ void equalRmseSummary(BenchContext& bench, const std::string& what, const Measur
                          uniform16Rmse));
 }
 
-// Uniform 16 on the aa scene with nothing but its camera and light (for the oracle's price of a
-// sample that hits nothing), with `extraArgs`.
-RenderJob emptiedScene(BenchContext& bench, const std::string& name, const std::vector<std::string>& extraArgs) {
-  RenderJob job{bench.variant("aa.mi", "\"cam_i\" \"lamp_i\" \"bars_i\" \"floor_i\"", "\"cam_i\" \"lamp_i\""), name,
-                {"-samples", "2", "2"}};
-  job.args.insert(job.args.end(), extraArgs.begin(), extraArgs.end());
-  return job;
-}
-
 // An anti-aliasing part's settings and their render jobs, named `prefix` and the setting.
 struct AaGrid {
   std::string scene, prefix;
@@ -196,6 +190,15 @@ struct AaGrid {
     const std::string method = uniform ? "uniform" : format("adaptive %d..%d", minLevel, maxLevel);
     settings.push_back({method, jitter, minLevel, maxLevel, contrast});
     jobs.push_back({scene, prefix + (jitter ? "j" : "") + mn + "_" + mx + "_" + contrast, args});
+  }
+  // Every setting in rounds, each once a round, then uniform 16 on the scene with nothing but
+  // its camera and light (the oracle's price of a sample that hits nothing): one Measured each.
+  std::vector<Measured> render(BenchContext& bench) const {
+    std::vector<RenderJob> all = jobs;
+    all.push_back({bench.variant("aa.mi", "\"cam_i\" \"lamp_i\" \"bars_i\" \"floor_i\"", "\"cam_i\" \"lamp_i\""),
+                   prefix + "empty", {"-samples", "2", "2"}});
+    all.back().args.insert(all.back().args.end(), extraArgs.begin(), extraArgs.end());
+    return bench.renderRounds(all);
   }
 };
 
@@ -249,9 +252,7 @@ void antiAliasing(BenchContext& bench) {
       for (const char* contrast : contrasts) grid.add(jitter, minLevel, maxLevel, contrast);
     }
   }
-  std::vector<RenderJob> jobs = grid.jobs;
-  jobs.push_back(emptiedScene(bench, "aa_empty", {}));
-  const std::vector<Measured> measured = bench.renderRounds(jobs);
+  const std::vector<Measured> measured = grid.render(bench);
 
   bench.summary(format("### Anti-aliasing (`bench/scenes/aa.mi`, %d x %d, box filter; reference: 1024 jittered samples per "
                        "pixel)\n",
@@ -264,8 +265,7 @@ void antiAliasing(BenchContext& bench) {
   for (bool jitter : {false, true})
     equalRmseSummary(bench, jitter ? "With `jitter 1`" : "On a regular lattice (the scene as it is)",
                      measured[table.uniform16[jitter].first], table.uniform16[jitter].second, table.curves[jitter]);
-  const std::vector<Measured> uniform(measured.begin(), measured.begin() + 4);
-  levelOracle(bench, uniform, measured.back(), reference, table.rows);
+  levelOracle(bench, measured, reference, table.rows);
   bench.writeCsv("aa", "method,samples,contrast,spp,render_s,rmse,max_error", table.rows);
 }
 
@@ -280,9 +280,7 @@ void antiAliasingLarge(BenchContext& bench) {
   const std::vector<const char*> contrasts[] = {{"0.1", "0.05"}, {"0.2", "0.1"}, {"0.5", "0.2"}};
   for (size_t r = 0; r < std::size(ranges); ++r)
     for (const char* contrast : contrasts[r]) grid.add(false, ranges[r].first, ranges[r].second, contrast);
-  std::vector<RenderJob> jobs = grid.jobs;
-  jobs.push_back(emptiedScene(bench, "aa_large_empty", grid.extraArgs));
-  const std::vector<Measured> measured = bench.renderRounds(jobs);
+  const std::vector<Measured> measured = grid.render(bench);
 
   bench.summary(format("### Anti-aliasing at %d x %d (`bench/scenes/aa.mi`, box filter; reference: 1024 jittered samples "
                        "per pixel)\n",
@@ -290,8 +288,7 @@ void antiAliasingLarge(BenchContext& bench) {
   AaTable table = tabulateAa(bench, grid, measured, reference.image, kWidth * kHeight);
   equalRmseSummary(bench, format("At %d x %d", kWidth, kHeight), measured[table.uniform16[false].first],
                    table.uniform16[false].second, table.curves[false]);
-  const std::vector<Measured> uniform(measured.begin(), measured.begin() + 4);
-  levelOracle(bench, uniform, measured.back(), reference, table.rows);
+  levelOracle(bench, measured, reference, table.rows);
   bench.writeCsv("aa_large", "method,samples,contrast,spp,render_s,rmse,max_error", table.rows);
 }
 

@@ -50,4 +50,13 @@ struct HugePageAllocator {
   static size_t rounded(size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
 };
 
+// Gives a vector of HugePageAllocator one huge page at least, for a buffer that is filled again
+// and again whatever its size: below a huge page it would come from the heap, and its first
+// filling would take a page fault per 4 KB (some microseconds each on the machine measured: 5 ms
+// of a sandbox worker's first band, docs/benchmarks.md).
+template <class V>
+void reserveAHugePage(V& v) {
+  v.reserve(HugePageAllocator<typename V::value_type>::kHugePage / sizeof(typename V::value_type));
+}
+
 }  // namespace sandray

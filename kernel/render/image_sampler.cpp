@@ -88,12 +88,10 @@ class LatticeRows {
     int rows = lastRow - base_ + 1;
     if (rows <= rows_) return;
     rows_ = rows;
-    // One huge page at least, for the colours and the states: a smaller lattice would take a
-    // page fault per 4 KB, each some microseconds here (a sandbox worker's bands of `samples
-    // -2 0` at 1280 wide, 1.8 MB: 5 ms of its first band's 6.6 ms).
-    colors_.reserve(std::max(colors_.capacity(), kMinColors));
+    // A sandbox worker's bands of `samples -2 0` at 1280 wide take 1.8 MB of lattice.
+    reserveAHugePage(colors_);
+    reserveAHugePage(states_);
     colors_.resize(size_t(rows_) * width_ * kSampleValues);
-    states_.reserve(std::max(states_.capacity(), HugePageAllocator<uint8_t>::kHugePage));
     states_.resize(size_t(rows_) * width_, kEmpty);
   }
   void dropBelow(int row) {
@@ -108,7 +106,6 @@ class LatticeRows {
  private:
   using Colors = std::vector<float, UninitializedHugePages<float>>;  // written before read: not zeroed
   using States = std::vector<uint8_t, HugePageAllocator<uint8_t>>;
-  static constexpr size_t kMinColors = HugePageAllocator<float>::kHugePage / sizeof(float);
   struct Spare {
     Colors colors;
     States states;
