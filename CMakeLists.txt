@@ -43,6 +43,7 @@ find_package(OpenImageIO 2.4 REQUIRED)
 get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
 list(FILTER _oiio_includes EXCLUDE REGEX "opencv4")
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_includes}")
+find_package(OpenEXR 3.1 REQUIRED)   # target: OpenEXR::OpenEXR (the EXR writer's module)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFI REQUIRED IMPORTED_TARGET libffi)
 

@@ -1,5 +1,5 @@
-// Image output through OpenImageIO, read back with OpenImageIO. A separate test
-// binary: OpenImageIO costs 0.3 s to load, which every discovered test would pay.
+// Image output through the OpenEXR and OpenImageIO modules, read back with OpenImageIO. A
+// separate test binary: OpenImageIO costs 0.3 s to load, which every discovered test would pay.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "render/image_encoding.h"
 #include "render/image_writer.h"
 
 namespace sandray::render {
@@ -111,9 +112,12 @@ TEST(ImageWriter, ErrorsLeaveNoFile) {
   std::string error;
   EXPECT_FALSE(writeImage(gradient(), s, error));
   EXPECT_EQ(error, "unknown file type \"xyz\" for \"" + s.path + "\"");
-  s.path = "/nonexistent-folder/d.exr";
-  EXPECT_FALSE(writeImage(gradient(), s, error));
-  EXPECT_EQ(error.rfind("cannot write \"/nonexistent-folder/d.exr\": ", 0), 0u) << error;
+  for (const char* path : {"/nonexistent-folder/d.exr", "/nonexistent-folder/d.png"}) {
+    s.path = path;
+    EXPECT_FALSE(writeImage(gradient(), s, error));
+    EXPECT_EQ(error.rfind("cannot write \"" + s.path + "\": ", 0), 0u) << error;
+    EXPECT_GT(error.size(), s.path.size() + 17) << "no reason given: " << error;
+  }
   s.dataType = "rgbx";
   EXPECT_FALSE(writeImage(gradient(), s, error));
   EXPECT_EQ(error.rfind("unknown output data type \"rgbx\"", 0), 0u);
@@ -155,6 +159,83 @@ TEST(ImageWriter, AlphaTypesWriteTheAlphaChannelAlone) {
     EXPECT_NEAR(px[2], 0.5f, step) << type;
     std::remove(s.path.c_str());
   }
+}
+
+// OpenEXR has no 8- or 16-bit integers: those types and the half ones are stored as half,
+// the float ones and depth as float, under the channel names the data type gives.
+TEST(ImageWriter, ExrStoresEachDataTypeAsHalfOrFloat) {
+  struct Case {
+    const char* type;
+    OIIO::TypeDesc::BASETYPE stored;
+    std::vector<std::string> channels;
+  };
+  const Case cases[] = {{"rgba", OIIO::TypeDesc::HALF, {"R", "G", "B", "A"}},
+                        {"rgb_16", OIIO::TypeDesc::HALF, {"R", "G", "B"}},
+                        {"rgba_h", OIIO::TypeDesc::HALF, {"R", "G", "B", "A"}},
+                        {"rgb_fp", OIIO::TypeDesc::FLOAT, {"R", "G", "B"}},
+                        {"a_h", OIIO::TypeDesc::HALF, {"A"}},
+                        {"z", OIIO::TypeDesc::FLOAT, {"Z"}}};
+  for (const Case& c : cases) {
+    ImageBuffer b = gradient();
+    if (std::string(c.type) == "z") {
+      b.channels = 1;
+      b.pixels.assign(size_t(b.width) * b.height, 0.0f);
+      for (size_t i = 0; i < b.pixels.size(); ++i) b.pixels[i] = 1000.0f + float(i) / 3;
+    }
+    OutputSettings s;
+    s.dataType = c.type;
+    s.path = temporaryPath(std::string(c.type) + "_types.exr");
+    std::string error;
+    ASSERT_TRUE(writeImage(b, s, error)) << c.type << ": " << error;
+    auto in = OIIO::ImageInput::open(s.path);
+    ASSERT_TRUE(in) << c.type;
+    EXPECT_EQ(in->spec().format.basetype, c.stored) << c.type;
+    EXPECT_EQ(in->spec().channelnames, c.channels) << c.type;
+    EXPECT_EQ(in->spec().get_string_attribute("compression"), "zip") << c.type;
+    std::vector<float> px(size_t(b.width) * b.height * c.channels.size());
+    ASSERT_TRUE(in->read_image(0, 0, 0, int(c.channels.size()), OIIO::TypeDesc::FLOAT, px.data())) << c.type;
+    in->close();
+    // The file's top-left pixel is raster (0, 2).
+    if (std::string(c.type) == "z") {
+      EXPECT_FLOAT_EQ(px[0], 1000.0f + 8.0f / 3) << c.type;
+    } else if (c.channels.size() > 1) {
+      const double step = c.stored == OIIO::TypeDesc::FLOAT ? 0 : 1e-3;
+      EXPECT_NEAR(px[1], 2.0f / 3.0f, step) << c.type;
+      EXPECT_NEAR(px[2], std::string(c.type) == "rgb_16" || std::string(c.type) == "rgba" ? 1.0f : 2.5f, step)
+          << c.type;  // clipped in the integer types only
+    }
+    std::remove(s.path.c_str());
+  }
+}
+
+// What every writer is handed: the data type's channels, names and sample type, rows from
+// the top, premultiplication as the options say.
+TEST(ImageWriter, EncodingPicksChannelsAndFlipsRows) {
+  OutputSettings s;
+  s.dataType = "rgb_16";
+  s.premultiply = false;
+  EncodedImage e;
+  std::string error;
+  ImageBuffer b = gradient();
+  b.pixels[3] = 0.5f;  // raster (0, 0): alpha 0.5, colour (0, 0, 2.5) premultiplied
+  ASSERT_TRUE(encodeImage(b, s, e, error)) << error;
+  EXPECT_EQ(e.channels, 3);
+  EXPECT_EQ(e.type, SampleType::UInt16);
+  EXPECT_EQ(e.channelNames, (std::vector<std::string>{"R", "G", "B"}));
+  EXPECT_EQ(e.alphaChannel, -1);
+  EXPECT_FALSE(e.associatedAlpha);
+  ASSERT_EQ(e.pixels.size(), size_t(4 * 3 * 3));
+  const float* bottomLeft = &e.pixels[size_t(2) * 4 * 3];
+  EXPECT_FLOAT_EQ(bottomLeft[1], 0.0f);
+  EXPECT_FLOAT_EQ(bottomLeft[2], 1.0f);  // 2.5 / 0.5 un-premultiplied, then clipped
+  s.dataType = "a_fp";
+  ASSERT_TRUE(encodeImage(b, s, e, error)) << error;
+  EXPECT_EQ(e.channelNames, (std::vector<std::string>{"A"}));
+  EXPECT_EQ(e.alphaChannel, 0);
+  EXPECT_FLOAT_EQ(e.pixels[size_t(2) * 4], 0.5f);
+  b.pixels.pop_back();
+  EXPECT_FALSE(encodeImage(b, s, e, error));
+  EXPECT_EQ(error, "the image buffer does not match its size");
 }
 
 TEST(ImageWriter, FileTypesMapToFormats) {

@@ -2,17 +2,14 @@
 
 #include <dlfcn.h>
 
-#include <cstdlib>
 #include <mutex>
 
-#include "base/files.h"
+#include "render/loadable_module.h"
 
 namespace sandray::render {
 
 std::string oiioModulePath() {
-  if (const char* env = std::getenv("SANDRAY_OIIO_MODULE"); env && *env) return env;
-  if (isRegularFile(SANDRAY_OIIO_MODULE_BUILD_PATH)) return SANDRAY_OIIO_MODULE_BUILD_PATH;
-  return SANDRAY_OIIO_MODULE_INSTALLED_PATH;
+  return modulePath({"SANDRAY_OIIO_MODULE", SANDRAY_OIIO_MODULE_BUILD_PATH, SANDRAY_OIIO_MODULE_INSTALLED_PATH});
 }
 
 const OiioModule* oiioModule(std::string& error) {
@@ -22,12 +19,8 @@ const OiioModule* oiioModule(std::string& error) {
   static std::string problem;
   std::call_once(once, [] {
     const std::string path = oiioModulePath();
-    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle) {
-      const char* why = dlerror();
-      problem = "cannot load the image module " + path + ": " + (why ? why : "unknown error");
-      return;
-    }
+    void* handle = openModule(path, "image", problem);
+    if (!handle) return;
     auto get = [&](const char* name) { return dlsym(handle, name); };
     module.writeImage = reinterpret_cast<decltype(module.writeImage)>(get("sandray_oiio_write_image"));
     module.createTextures = reinterpret_cast<decltype(module.createTextures)>(get("sandray_oiio_textures_create"));

@@ -1,12 +1,12 @@
 // OpenImageIO lives in a module of its own (sandray_oiio.so), loaded the first time an
-// image is written or a texture is read: linking it costs every process 0.33 s and 130 MB at
-// start (../shared/DEPS.md §9), which a sandbox worker of a scene without textures, or a
-// run that only parses, need not pay.
+// image other than OpenEXR is written or a texture is read: linking it costs every process
+// 0.33 s and 130 MB at start (../shared/DEPS.md §9), which a sandbox worker of a scene
+// without textures, a render to OpenEXR, or a run that only parses, need not pay.
 #pragma once
 
 #include <string>
 
-#include "render/image_writer.h"
+#include "render/image_encoding.h"
 #include "render/texture_cache.h"
 
 #define SANDRAY_OIIO_EXPORT __attribute__((visibility("default")))
@@ -15,7 +15,9 @@ namespace sandray::render {
 
 // The module's entry points (kernel/render/oiio/).
 struct OiioModule {
-  bool (*writeImage)(const ImageBuffer*, const OutputSettings*, std::string* error);
+  // Writes `image` as it is to `path` in OpenImageIO's `format` ("png", "tiff", ...).
+  bool (*writeImage)(const EncodedImage* image, const std::string* format, const std::string* path,
+                     std::string* error);
   void* (*createTextures)();
   void (*destroyTextures)(void*);
   bool (*lookup)(void* textures, const std::string* file, float s, float t, const TextureCache::Footprint* footprint,

@@ -1,0 +1,66 @@
+// The image writer of the OpenEXR module (exr_module.h).
+#include "render/exr_module.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+#include <ImfThreading.h>
+#include <half.h>
+
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace sandray::render {
+namespace {
+
+// Zip compression is most of a large image's writing time, and OpenEXR compresses scan-line
+// blocks in parallel only once its global pool has threads.
+void startCompressionThreads() {
+  static std::once_flag once;
+  std::call_once(once, [] { Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency()))); });
+}
+
+bool writeExr(const EncodedImage& image, const std::string& path, std::string& error) {
+  const bool floats = image.type == SampleType::Float;
+  const Imf::PixelType pixelType = floats ? Imf::FLOAT : Imf::HALF;
+  const size_t count = image.pixels.size();
+  if (count != size_t(image.width) * image.height * image.channels || int(image.channelNames.size()) != image.channels) {
+    error = "the encoded image does not match its size";
+    return false;
+  }
+  std::vector<half> halves;
+  if (!floats) halves.assign(image.pixels.begin(), image.pixels.end());
+  char* base = floats ? reinterpret_cast<char*>(const_cast<float*>(image.pixels.data()))
+                      : reinterpret_cast<char*>(halves.data());
+  const size_t sampleBytes = floats ? sizeof(float) : sizeof(half);
+  const size_t xStride = sampleBytes * image.channels, yStride = xStride * image.width;
+  try {
+    startCompressionThreads();
+    Imf::Header header(image.width, image.height);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    Imf::FrameBuffer frame;
+    for (int c = 0; c < image.channels; ++c) {
+      const char* name = image.channelNames[c].c_str();
+      header.channels().insert(name, Imf::Channel(pixelType));
+      frame.insert(name, Imf::Slice(pixelType, base + c * sampleBytes, xStride, yStride));
+    }
+    Imf::OutputFile file(path.c_str(), header);
+    file.setFrameBuffer(frame);
+    file.writePixels(image.height);
+  } catch (const std::exception& e) {
+    error = e.what();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+}  // namespace sandray::render
+
+extern "C" SANDRAY_EXR_EXPORT bool sandray_exr_write_image(const sandray::render::EncodedImage* image,
+                                                          const std::string* path, std::string* error) {
+  return sandray::render::writeExr(*image, *path, *error);
+}
