@@ -38,28 +38,29 @@ add_library(sandray::render_core ALIAS sandray_render_core)
 target_include_directories(sandray_render_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sandray_render_core PUBLIC TBB::tbb PRIVATE sandray::warnings)
 
-# Image output and textures: the kernel's side encodes images and loads the OpenEXR and
-# OpenImageIO modules on first use (render/exr_module.h, render/oiio_module.h). Each module alone
-# links its library: OpenImageIO costs a process 0.33 s to load, OpenEXR about 4 ms.
+# Image output and textures: the kernel's side encodes images and loads the image file module
+# (OpenEXR, PNG) and the OpenImageIO module on first use (render/image_files_module.h,
+# render/oiio_module.h). Each module alone links its libraries: OpenImageIO costs a process 0.33 s
+# to load, OpenEXR and libpng about 4 ms.
 add_library(sandray_image STATIC render/image_writer.cpp render/image_encoding.cpp render/image_formats.cpp
-            render/texture_cache.cpp render/loadable_module.cpp render/oiio_module.cpp render/exr_module.cpp)
+            render/texture_cache.cpp render/loadable_module.cpp render/oiio_module.cpp render/image_files_module.cpp)
 add_library(sandray::image ALIAS sandray_image)
 target_link_libraries(sandray_image PUBLIC sandray::render_core sandray::kernel ${CMAKE_DL_LIBS} PRIVATE sandray::warnings)
 add_library(sandray_oiio MODULE render/oiio/oiio_image_writer.cpp render/oiio/oiio_textures.cpp)
 set_target_properties(sandray_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
 target_include_directories(sandray_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sandray_oiio PRIVATE OpenImageIO::OpenImageIO sandray::warnings)
-add_library(sandray_exr MODULE render/exr/exr_image_writer.cpp)
-set_target_properties(sandray_exr PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
-target_include_directories(sandray_exr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sandray_exr PRIVATE OpenEXR::OpenEXR sandray::warnings)
+add_library(sandray_image_files MODULE render/image_files/exr_writer.cpp render/image_files/png_writer.cpp)
+set_target_properties(sandray_image_files PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
+target_include_directories(sandray_image_files PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sandray_image_files PRIVATE OpenEXR::OpenEXR PNG::PNG sandray::warnings)
 include(GNUInstallDirs)
 target_compile_definitions(sandray_image PRIVATE
   SANDRAY_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:sandray_oiio>"
   SANDRAY_OIIO_MODULE_INSTALLED_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/sandray/sandray_oiio.so"
-  SANDRAY_EXR_MODULE_BUILD_PATH="$<TARGET_FILE:sandray_exr>"
-  SANDRAY_EXR_MODULE_INSTALLED_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/sandray/sandray_exr.so")
-install(TARGETS sandray_oiio sandray_exr LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sandray)
+  SANDRAY_IMAGE_FILES_MODULE_BUILD_PATH="$<TARGET_FILE:sandray_image_files>"
+  SANDRAY_IMAGE_FILES_MODULE_INSTALLED_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/sandray/sandray_image_files.so")
+install(TARGETS sandray_oiio sandray_image_files LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sandray)
 
 # The renderer: scene compilation to Embree, eye rays, shading through the plugin host, output.
 add_library(sandray_renderer STATIC render/render_scene.cpp render/scene_arena.cpp render/stale_segments.cpp render/renderer.cpp render/renderer_lights.cpp render/renderer_outputs.cpp render/frame_buffers.cpp render/unbuilt_features.cpp render/ray_visibility.cpp
@@ -89,7 +90,7 @@ target_include_directories(sandray_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sandray_cli PUBLIC Boost::program_options PRIVATE sandray::warnings)
 
 add_executable(sandray cli/main.cpp)
-add_dependencies(sandray sandray_oiio sandray_exr)
+add_dependencies(sandray sandray_oiio sandray_image_files)
 target_link_libraries(sandray PRIVATE sandray::session sandray::renderer sandray::sandbox sandray::cli sandray::warnings)
 sandray_exports_shader_api(sandray)
 include(GNUInstallDirs)

@@ -91,7 +91,7 @@ add_executable(sandray_render_tests image_writer_test.cpp renderer_test.cpp unbu
 target_link_libraries(sandray_render_tests PRIVATE sandray::renderer sandray::sandbox sandray::image OpenImageIO::OpenImageIO
                       sandray::warnings GTest::gtest_main)
 sandray_exports_shader_api(sandray_render_tests)
-add_dependencies(sandray_render_tests test_shaders base sandray-worker sandray_exr sandray_oiio)
+add_dependencies(sandray_render_tests test_shaders base sandray-worker sandray_image_files sandray_oiio)
 target_compile_definitions(sandray_render_tests PRIVATE
   SANDRAY_BASE_SHADER_DIR="$<TARGET_FILE_DIR:base>"
   SANDRAY_BASE_SHADER_SOURCE="${CMAKE_SOURCE_DIR}/base_shaders"

@@ -274,20 +274,23 @@ TEST(CommandLine, AGeometryShaderOutOfMemoryIsRefusedAndReported) {
   std::system(("rm -rf " + dir).c_str());
 }
 
-// OpenEXR images are written by their own module: a render to .exr works where OpenImageIO's
-// module cannot be loaded (it costs 0.3 s and 130 MB), and the image that needs it says why.
-TEST(CommandLine, OpenExrIsWrittenWithoutOpenImageIO) {
-  const std::string dir = scratchFolder("sandray_exr_alone_"), exr = dir + "/small.exr", png = dir + "/small.png";
+// OpenEXR and PNG images are written by a module of their own: a render to them works where
+// OpenImageIO's module cannot be loaded (it costs 0.3 s and 130 MB), and an image that needs
+// OpenImageIO (a TIFF) says why it was not written.
+TEST(CommandLine, OpenExrAndPngAreWrittenWithoutOpenImageIO) {
+  const std::string dir = scratchFolder("sandray_without_oiio_");
+  const std::string exr = dir + "/small.exr", png = dir + "/small.png", tif = dir + "/small.tif";
   const std::string scene = dir + "/scene.mi";
   std::FILE* f = std::fopen(scene.c_str(), "w");
   ASSERT_TRUE(f);
   std::fprintf(f,
                "options \"o\" samples 0 0 end options\n"
-               "camera \"c\" output \"rgba\" \"exr\" \"%s\" output \"rgba\" \"png\" \"%s\" resolution 8 8 end camera\n"
+               "camera \"c\" output \"rgba\" \"exr\" \"%s\" output \"rgba\" \"png\" \"%s\"\n"
+               "    output \"rgba\" \"tif\" \"%s\" resolution 8 8 end camera\n"
                "instance \"c_i\" \"c\" end instance\n"
                "instgroup \"root\" \"c_i\" end instgroup\n"
                "render \"root\" \"c_i\" \"o\"\n",
-               exr.c_str(), png.c_str());
+               exr.c_str(), png.c_str(), tif.c_str());
   std::fclose(f);
   std::string out;
   std::FILE* p = popen(("SANDRAY_OIIO_MODULE=/nonexistent/sandray_oiio.so " SANDRAY_BINARY " -v 2 " + scene + " 2>&1").c_str(), "r");
@@ -298,8 +301,9 @@ TEST(CommandLine, OpenExrIsWrittenWithoutOpenImageIO) {
   ASSERT_TRUE(WIFEXITED(status)) << out;
   EXPECT_EQ(WEXITSTATUS(status), 1) << out;
   EXPECT_EQ(access(exr.c_str(), F_OK), 0) << out;
-  EXPECT_NE(access(png.c_str(), F_OK), 0) << out;
-  EXPECT_NE(out.find("cannot write \"" + png + "\": cannot load the image module /nonexistent/sandray_oiio.so: "),
+  EXPECT_EQ(access(png.c_str(), F_OK), 0) << out;
+  EXPECT_NE(access(tif.c_str(), F_OK), 0) << out;
+  EXPECT_NE(out.find("cannot write \"" + tif + "\": cannot load the image module /nonexistent/sandray_oiio.so: "),
             std::string::npos)
       << out;
   std::system(("rm -rf " + dir).c_str());

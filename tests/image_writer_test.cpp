@@ -208,6 +208,38 @@ TEST(ImageWriter, ExrStoresEachDataTypeAsHalfOrFloat) {
   }
 }
 
+// PNG holds unpremultiplied colour: premultiplied colour is divided by alpha before it is
+// rounded (read back here as stored, without OpenImageIO's re-premultiplication), and 16-bit
+// samples keep their precision (PNG's byte order is big-endian).
+TEST(ImageWriter, PngStoresUnpremultipliedColourAndSixteenBits) {
+  ImageBuffer b = gradient();
+  float* bottomLeft = &b.pixels[0];
+  bottomLeft[0] = 0.25f, bottomLeft[1] = 0.1f, bottomLeft[2] = 0.0f, bottomLeft[3] = 0.5f;
+  for (const char* type : {"rgba", "rgba_16"}) {
+    OutputSettings s;
+    s.dataType = type;
+    s.path = temporaryPath(std::string(type) + "_straight.png");
+    std::string error;
+    ASSERT_TRUE(writeImage(b, s, error)) << type << ": " << error;
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(s.path, &config);
+    ASSERT_TRUE(in) << type;
+    const bool sixteen = std::string(type) == "rgba_16";
+    EXPECT_EQ(in->spec().format.basetype, sixteen ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8) << type;
+    std::vector<float> px(size_t(b.width) * b.height * 4);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, px.data())) << type;
+    in->close();
+    const double step = (sixteen ? 0.5 / 65535 : 0.5 / 255) + 1e-6;  // rounding to the nearest level
+    const float* stored = &px[size_t(2) * 4 * 4];  // the file's last row is raster row 0
+    EXPECT_NEAR(stored[0], 0.5, step) << type;
+    EXPECT_NEAR(stored[1], 0.2, step) << type;
+    EXPECT_NEAR(stored[3], 0.5, step) << type;
+    EXPECT_NEAR(px[size_t(2) * 4 * 4 + 4], 0.25, step) << type;  // raster (1, 0), opaque: x / 4
+    std::remove(s.path.c_str());
+  }
+}
+
 // What every writer is handed: the data type's channels, names and sample type, rows from
 // the top, premultiplication as the options say.
 TEST(ImageWriter, EncodingPicksChannelsAndFlipsRows) {

@@ -4,8 +4,8 @@
 
 #include <cstdio>
 
-#include "render/exr_module.h"
 #include "render/image_encoding.h"
+#include "render/image_files_module.h"
 #include "render/oiio_module.h"
 
 namespace sandray::render {
@@ -26,9 +26,9 @@ std::string temporaryPathBeside(const std::string& path, const std::string& file
 }
 
 bool writeFile(const EncodedImage& encoded, const std::string& format, const std::string& path, std::string& why) {
-  if (format == "openexr") {
-    const ExrModule* exr = exrModule(why);
-    return exr && exr->writeImage(&encoded, &path, &why);
+  if (format == "openexr" || format == "png") {
+    const ImageFilesModule* files = imageFilesModule(why);
+    return files && (format == "png" ? files->writePng : files->writeExr)(&encoded, &path, &why);
   }
   const OiioModule* oiio = oiioModule(why);
   return oiio && oiio->writeImage(&encoded, &format, &path, &why);

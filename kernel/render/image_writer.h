@@ -1,8 +1,8 @@
 // Writes rendered images: mental ray's output data types (rgb, rgba, rgb_16, rgba_16, rgb_h,
 // rgba_h, rgb_fp, rgba_fp, a..a_fp, z) and file types, the options premultiply, gamma,
-// colorclip, desaturate and dither (image_encoding.h). OpenEXR files go through OpenEXR's
-// library, every other type through OpenImageIO, each in a module loaded on first use
-// (exr_module.h, oiio_module.h). An image goes to a temporary file beside the target and is
+// colorclip, desaturate and dither (image_encoding.h). OpenEXR and PNG files go through their
+// own libraries, every other type through OpenImageIO, each in a module loaded on first use
+// (image_files_module.h, oiio_module.h). An image goes to a temporary file beside the target and is
 // renamed into place, so a reader never sees half a file.
 #pragma once
 

@@ -1,5 +1,5 @@
-// The image writer of the OpenEXR module (exr_module.h).
-#include "render/exr_module.h"
+// The OpenEXR writer of the image file module (image_files_module.h).
+#include "render/image_files_module.h"
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -60,7 +60,7 @@ bool writeExr(const EncodedImage& image, const std::string& path, std::string& e
 }  // namespace
 }  // namespace sandray::render
 
-extern "C" SANDRAY_EXR_EXPORT bool sandray_exr_write_image(const sandray::render::EncodedImage* image,
-                                                          const std::string* path, std::string* error) {
+extern "C" SANDRAY_IMAGE_FILES_EXPORT bool sandray_write_exr(const sandray::render::EncodedImage* image,
+                                                             const std::string* path, std::string* error) {
   return sandray::render::writeExr(*image, *path, *error);
 }
