@@ -357,7 +357,7 @@ bool WorkerPool::runOutputShader(const db::Database& db, const std::string& came
   launch.outputHeight = image.height;
   launch.outputDepth = depth != nullptr;
   // The image as the worker sees it: r g b a of every pixel, then the depths.
-  std::vector<float> seed(image.pixels);
+  std::vector<float> seed(image.pixels.begin(), image.pixels.end());
   if (depth) seed.insert(seed.end(), depth->pixels.begin(), depth->pixels.end());
   launch.resultSeed = seed.data();
   launch.resultCapacity = seed.size() * sizeof(float);

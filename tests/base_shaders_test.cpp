@@ -336,7 +336,7 @@ std::vector<float> renderDown(const std::string& scene, const std::string& camer
            "object \"uv\" group -4 -4 0 4 -4 0 4 4 0 -4 4 0  -0.5 -0.5 0 1.5 -0.5 0 1.5 1.5 0 -0.5 1.5 0\n"
            "  v 0 t 4 v 1 t 5 v 2 t 6 v 3 t 7 c 0 1 2 3 end group end object\n" + scene);
   EXPECT_TRUE(run.errors().empty()) << run.errors().front();
-  return renderer.image().pixels;
+  return {renderer.image().pixels.begin(), renderer.image().pixels.end()};
 }
 
 const float* at(const std::vector<float>& im, int x, int y) { return &im[(size_t(y) * 8 + x) * 4]; }

@@ -67,7 +67,7 @@ Rendered render(const FlagScene& s) {
            "render \"root\" \"cam_i\" \"opt\"\n");
   Rendered r;
   r.errors = run.errors();
-  r.pixels = renderer.image().pixels;
+  r.pixels.assign(renderer.image().pixels.begin(), renderer.image().pixels.end());
   if (r.pixels.size() != 16 * 16 * 4) r.pixels.assign(16 * 16 * 4, -1.0f);
   return r;
 }

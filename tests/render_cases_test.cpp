@@ -76,7 +76,7 @@ std::vector<float> renderCase(const fs::path& scene, const std::string& output, 
   EXPECT_EQ(renderer.statistics().sandboxed, sandboxed);
   EXPECT_TRUE(workers.failures().empty());
   if (eyeRays) *eyeRays = renderer.statistics().eyeRays;
-  return renderer.image().pixels;
+  return {renderer.image().pixels.begin(), renderer.image().pixels.end()};
 }
 
 class RenderCase : public ::testing::TestWithParam<std::string> {};

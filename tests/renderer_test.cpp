@@ -127,7 +127,7 @@ TEST(Renderer, GeometricNormalsFollowTheInstanceTransform) {
                    "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
                    "render \"root\" \"cam_i\" \"front\"\n");
   ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
-  const std::vector<float>& im = session.renderer.image().pixels;
+  const render::PixelVector& im = session.renderer.image().pixels;
   EXPECT_FLOAT_EQ(im[(4 * 8 + 4) * 4 + 3], 1.0f);  // seen from the front
   EXPECT_FLOAT_EQ(im[(4 * 8 + 4) * 4 + 2], 1.0f);  // normal.z, facing the camera
   session.run.text("render \"root\" \"cam_i\" \"back\"\n", "back.mi");
@@ -136,7 +136,7 @@ TEST(Renderer, GeometricNormalsFollowTheInstanceTransform) {
 
 TEST(Renderer, RendersAreDeterministicAndIncremental) {
   RenderRun r(false);
-  std::vector<float> first = r.renderer.image().pixels;
+  render::PixelVector first = r.renderer.image().pixels;
   EXPECT_EQ(r.renderer.statistics().meshesBuilt, 1u);
   r.run.text("render \"root\" \"cam_i\" \"opt\"\n", "again.mi");
   EXPECT_EQ(r.renderer.statistics().meshesBuilt, 0u);  // nothing changed: the BVH is reused
@@ -151,7 +151,7 @@ TEST(Renderer, RendersAreDeterministicAndIncremental) {
 TEST(Renderer, AdaptiveSamplingRefinesOnlyWhereTheContrastIs) {
   RenderRun r(false);
   r.run.text("options \"uniform\" samples 2 2 end options\nrender \"root\" \"cam_i\" \"uniform\"\n", "uniform.mi");
-  std::vector<float> uniform = r.renderer.image().pixels;
+  render::PixelVector uniform = r.renderer.image().pixels;
   uint64_t uniformRays = r.renderer.statistics().eyeRays;
   EXPECT_EQ(uniformRays, 16u * 16 * 16);
   r.run.text("options \"adaptive\" samples -2 2 contrast 0.1 0.1 0.1 0.1 end options\n"
@@ -222,7 +222,7 @@ std::vector<float> renderHalfPlane(const std::string& options, const render::Ren
                    "render \"root\" \"cam_i\" \"opt\"\n");
   EXPECT_TRUE(session.run.errors().empty()) << session.run.errors().front();
   if (eyeRays) *eyeRays = session.renderer.statistics().eyeRays;
-  return session.renderer.image().pixels;
+  return {session.renderer.image().pixels.begin(), session.renderer.image().pixels.end()};
 }
 
 TEST(Renderer, ContrastAndFilterOverridesWinOverTheOptions) {
@@ -337,7 +337,7 @@ TEST(Renderer, StatesCarryEveryTextureSpaceDerivativesAndLabels) {
                    "instgroup \"root\" \"cam_i\" \"q\" \"t\" end instgroup\n"
                    "render \"root\" \"cam_i\" \"opt\"\n");
   ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
-  const std::vector<float>& im = session.renderer.image().pixels;
+  const render::PixelVector& im = session.renderer.image().pixels;
   const float* quad = &im[(size_t(4) * 8 + 1) * 4];  // world (-2.5, 0.5): the quad spans [-4, 0] x [-2, 2]
   EXPECT_FLOAT_EQ(quad[0], 0.75f);
   EXPECT_FLOAT_EQ(quad[1], 4.0f);
@@ -449,7 +449,7 @@ TEST(Renderer, ImagesDoNotDependOnTheNumberOfThreads) {
   LitRun one("instgroup \"root\" \"cam_i\" \"l_i\" \"p\" end instgroup\n");
   one.renderer.setThreads(1);
   one.run.text("render \"root\" \"cam_i\" \"opt\"\n", "one.mi");
-  std::vector<float> single = one.renderer.image().pixels;
+  render::PixelVector single = one.renderer.image().pixels;
   one.renderer.setThreads(2);
   one.run.text("render \"root\" \"cam_i\" \"opt\"\n", "two.mi");
   EXPECT_EQ(one.renderer.image().pixels, single);
@@ -548,7 +548,7 @@ TEST(Renderer, CameraVolumeFogsEyeAndLightRays) {
     RenderSession session;
     session.run.text(foggyScene(mode, "\"fog\" 0 0 0, \"max\" 20"));
     ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
-    const std::vector<float>& im = session.renderer.image().pixels;
+    const render::PixelVector& im = session.renderer.image().pixels;
     double worst = 0;
     for (int y = 0; y < 32; ++y)
       for (int x = 0; x < 32; ++x) {
@@ -672,13 +672,13 @@ TEST(Renderer, DirectionalLightOnASphereFallsOffWithTheCosine) {
 TEST(Renderer, AFarAwaySceneShadesLikeOneAtTheOrigin) {
   LitRun r("instgroup \"root\" \"cam_i\" \"l_i\" \"p\" end instgroup\n");
   ASSERT_TRUE(r.run.errors().empty()) << r.run.errors().front();
-  std::vector<float> nearOrigin = r.renderer.image().pixels;
+  render::PixelVector nearOrigin = r.renderer.image().pixels;
   r.run.text("incremental instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 -123456.7 0 -10 1 end instance\n"
               "incremental instance \"l_i\" \"l\" transform 1 0 0 0 0 1 0 0 0 0 1 0 -123456.7 0 -2 1 end instance\n"
               "incremental instance \"p\" \"plane\" material \"m\" transform 1 0 0 0 0 1 0 0 0 0 1 0 -123456.7 0 0 1 end instance\n"
               "render \"root\" \"cam_i\" \"opt\"\n", "far.mi");
   ASSERT_TRUE(r.run.errors().empty()) << r.run.errors().front();
-  const std::vector<float>& far = r.renderer.image().pixels;
+  const render::PixelVector& far = r.renderer.image().pixels;
   ASSERT_EQ(far.size(), nearOrigin.size());
   double worst = 0;
   for (size_t i = 0; i < far.size(); ++i) worst = std::max(worst, double(std::fabs(far[i] - nearOrigin[i])));
@@ -1077,7 +1077,7 @@ std::vector<float> renderUnderAreaLight(const std::string& extra, const std::str
                    "render \"root\" \"cam_i\" \"opt\"\n");
   EXPECT_TRUE(session.run.errors().empty()) << session.run.errors().front();
   if (lightSamples) *lightSamples = session.renderer.statistics().lightSamples;
-  return session.renderer.image().pixels;
+  return {session.renderer.image().pixels.begin(), session.renderer.image().pixels.end()};
 }
 
 // The largest relative error of an 8 x 8 image over [-2, 2]^2 of the plane z = 0 against
@@ -1124,8 +1124,8 @@ TEST(Renderer, ObjectAreaLightMatchesLambertsPolygonFormula) {
   std::string warned;
   for (const std::string& w : session.run.warnings()) warned += w + "\n";
   EXPECT_TRUE(session.run.warnings().size() <= 1u) << warned;  // at most "no output"
-  const std::vector<float>& im = session.renderer.image().pixels;
-  const double worst = worstErrorUnderTheSquareLight(im);
+  const render::PixelVector& px = session.renderer.image().pixels;
+  const double worst = worstErrorUnderTheSquareLight({px.begin(), px.end()});
   EXPECT_LT(worst, 0.02);  // 1024 samples per point, stratified over the running area
   EXPECT_EQ(session.renderer.statistics().lightSamples, 64u * 1024u);
 }
@@ -1302,7 +1302,7 @@ TEST(Renderer, ImageTexturesAreLookedUpAtTheTextureCoordinates) {
            "instgroup \"root\" \"cam_i\" \"q\" end instgroup\n"
            "render \"root\" \"cam_i\" \"opt\"\n");
   ASSERT_TRUE(run.errors().empty()) << run.errors().front();
-  const std::vector<float>& px = renderer.image().pixels;
+  const render::PixelVector& px = renderer.image().pixels;
   for (size_t i = 0; i < 16; ++i) {
     if (i % 4 != 3) {
       EXPECT_NEAR(px[i], texels[i], 1e-6) << i;

@@ -14,7 +14,7 @@ namespace sandray::test {
 inline std::string writeTexture(const std::string& name, const std::vector<float>& texels, std::string& error) {
   render::ImageBuffer image;
   image.width = image.height = 2;
-  image.pixels = texels;
+  image.pixels.assign(texels.begin(), texels.end());
   render::OutputSettings out;
   out.dataType = "rgba_fp";
   out.path = "/tmp/sandray_" + name + "_" + std::to_string(::getpid()) + ".exr";

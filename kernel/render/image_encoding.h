@@ -21,7 +21,7 @@ struct EncodedImage {
   std::vector<std::string> channelNames;  // "R" "G" "B" ["A"], or "A", or "Z"
   int alphaChannel = -1;                  // index into channelNames, -1 when there is none
   bool associatedAlpha = true;            // colour premultiplied by alpha (options `premultiply`)
-  std::vector<float> pixels;              // width * height * channels, the file's top row first
+  PixelVector pixels;                     // width * height * channels, the file's top row first
 };
 
 // Converts `image` as `settings` ask. Integer types come out clipped to 0..1 (with gamma

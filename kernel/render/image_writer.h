@@ -9,7 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "base/huge_page_allocator.h"
+
 namespace sandray::render {
+
+// Float pixels, in huge pages: a frame's buffer is filled at once, and 4 KB pages would cost
+// it a page fault each (11,000 for a 1920 x 1440 RGBA image, about 0.1 s on the machine measured).
+using PixelVector = std::vector<float, HugePageAllocator<float>>;
 
 // Pixels as the renderer keeps them: float, premultiplied RGBA (or one channel for
 // z), row 0 at the bottom of the image as in mental ray's raster space.
@@ -17,7 +23,7 @@ struct ImageBuffer {
   int width = 0;
   int height = 0;
   int channels = 4;
-  std::vector<float> pixels;  // width * height * channels
+  PixelVector pixels;  // width * height * channels
 };
 
 struct OutputSettings {
