@@ -1,6 +1,7 @@
 // Image output through the OpenEXR and OpenImageIO modules, read back with OpenImageIO. A
 // separate test binary: OpenImageIO costs 0.3 s to load, which every discovered test would pay.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <OpenImageIO/imageio.h>
@@ -130,6 +131,21 @@ TEST(ImageWriter, ErrorsLeaveNoFile) {
   EXPECT_FALSE(writeImage(gradient(), s, error));
   EXPECT_EQ(error, "output data type z needs a depth buffer");
   EXPECT_NE(access(s.path.c_str(), F_OK), 0);
+}
+
+// A target the written file cannot replace (a folder) is an error that names why, and the
+// temporary file beside it is removed.
+TEST(ImageWriter, ATargetThatCannotBeReplacedLeavesNoTemporaryFile) {
+  OutputSettings s;
+  s.path = temporaryPath("folder.exr");
+  ASSERT_EQ(mkdir(s.path.c_str(), 0700), 0);
+  std::string error;
+  EXPECT_FALSE(writeImage(gradient(), s, error));
+  EXPECT_EQ(error.rfind("cannot write \"" + s.path + "\": cannot rename the temporary file into place: ", 0), 0u) << error;
+  const std::string folder = s.path.substr(0, s.path.rfind('/') + 1), name = s.path.substr(folder.size());
+  const std::string temporary = folder + "." + name + ".tmp" + std::to_string(::getpid()) + ".exr";
+  EXPECT_NE(access(temporary.c_str(), F_OK), 0);
+  rmdir(s.path.c_str());
 }
 
 // `a`, `a_16`, `a_h`, `a_fp`: the colour image's alpha alone, one channel named A.

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 
 #include "render/image_encoding.h"
 #include "render/image_files_module.h"
@@ -49,7 +51,7 @@ bool writeImage(const ImageBuffer& image, const OutputSettings& settings, std::s
   std::string why;
   bool ok = writeFile(encoded, format, temporary, why);
   if (ok && std::rename(temporary.c_str(), settings.path.c_str()) != 0) {
-    why = "rename failed";
+    why = std::string("cannot rename the temporary file into place: ") + std::strerror(errno);
     ok = false;
   }
   if (!ok) {

@@ -474,6 +474,7 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
     stats_.sandboxed = true;
     stats_.workerStartSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - startWorkers).count();
   }
+  if (!sandboxed && !textureFiles_.empty()) textures_.prepare();
   // The progress bar is for people watching a terminal; logs and pipes get none.
   ProgressBar progress(std::max(0, cs.windowYh - cs.windowYl), messages.level() >= 3 && isatty(fileno(stderr)));
   eyeCamera_ = &cameraModel_;

@@ -6,8 +6,9 @@
 
 namespace sandray::render {
 
-// The texture system of the OpenImageIO module, made on the first lookup only: most renders
-// use no image texture, and a process without one never loads OpenImageIO.
+// The texture system of the OpenImageIO module, made when a render with image textures begins
+// (prepare) or on the first lookup: most renders have no image texture, and a process without
+// one never loads OpenImageIO.
 struct TextureCache::System {
   std::once_flag once;
   const OiioModule* oiio = nullptr;
@@ -37,6 +38,8 @@ bool TextureCache::lookup(const std::string& file, float s, float t, const Footp
   }
   return system_->oiio->lookup(system_->textures, &file, s, t, footprint, channels, out, &error);
 }
+
+void TextureCache::prepare() { system_->ready(); }
 
 void TextureCache::reload(const std::string& file) {
   if (system_->ready()) system_->oiio->reload(system_->textures, &file);

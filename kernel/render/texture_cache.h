@@ -23,6 +23,13 @@ class TextureCache {
               std::string& error);
   // Forgets what was read from `file`: the next lookup reads it again (a touched texture).
   void reload(const std::string& file);
+  // Loads the OpenImageIO module and makes the texture system now, on the calling thread,
+  // instead of at the first lookup. A render whose scene has image textures calls it before
+  // its render phase (as a sandbox worker does before its first band): loading takes 0.3 s,
+  // during which the render threads would wait on the first lookup, and the libraries'
+  // per-thread start-up then belongs to the main thread rather than to a render thread that
+  // may end first. A failure is reported by the lookups.
+  void prepare();
 
  private:
   struct System;
