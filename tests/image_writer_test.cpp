@@ -1,4 +1,4 @@
-// Image output through the OpenEXR and OpenImageIO modules, read back with OpenImageIO. A
+// Image output through the image file (OpenEXR, PNG) and OpenImageIO modules, read back with OpenImageIO. A
 // separate test binary: OpenImageIO costs 0.3 s to load, which every discovered test would pay.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "render/image_encoding.h"
+#include "render/image_files_module.h"
 #include "render/image_writer.h"
 
 namespace sandray::render {
@@ -231,6 +232,10 @@ TEST(ImageWriter, PngStoresUnpremultipliedColourAndSixteenBits) {
   ImageBuffer b = gradient();
   float* bottomLeft = &b.pixels[0];
   bottomLeft[0] = 0.25f, bottomLeft[1] = 0.1f, bottomLeft[2] = 0.0f, bottomLeft[3] = 0.5f;
+  // At a low alpha, dividing after rounding would be off by many levels (0.002 / 0.02 rounded
+  // first: 1/255 / 5/255 = 0.2, not 0.1).
+  float* faint = &b.pixels[size_t(2) * 4];  // raster (2, 0)
+  faint[0] = 0.002f, faint[1] = 0.0f, faint[2] = 0.0f, faint[3] = 0.02f;
   for (const char* type : {"rgba", "rgba_16"}) {
     OutputSettings s;
     s.dataType = type;
@@ -252,8 +257,24 @@ TEST(ImageWriter, PngStoresUnpremultipliedColourAndSixteenBits) {
     EXPECT_NEAR(stored[1], 0.2, step) << type;
     EXPECT_NEAR(stored[3], 0.5, step) << type;
     EXPECT_NEAR(px[size_t(2) * 4 * 4 + 4], 0.25, step) << type;  // raster (1, 0), opaque: x / 4
+    EXPECT_NEAR(px[size_t(2) * 4 * 4 + 8], 0.1, step) << type;   // raster (2, 0), faint
     std::remove(s.path.c_str());
   }
+}
+
+// A PNG that cannot be written in full says why (here the device is full), where libpng
+// alone would say only "Write Error".
+TEST(ImageWriter, APngWriteThatFailsSaysWhy) {
+  EncodedImage e;
+  std::string error;
+  OutputSettings s;
+  ASSERT_TRUE(encodeImage(gradient(), s, e, error)) << error;
+  const ImageFilesModule* files = imageFilesModule(error);
+  ASSERT_TRUE(files) << error;
+  const std::string full = "/dev/full";
+  if (access(full.c_str(), W_OK) != 0) GTEST_SKIP() << "no /dev/full";
+  EXPECT_FALSE(files->writePng(&e, &full, &error));
+  EXPECT_NE(error.find("No space left on device"), std::string::npos) << error;
 }
 
 // What every writer is handed: the data type's channels, names and sample type, rows from
@@ -265,7 +286,8 @@ TEST(ImageWriter, EncodingPicksChannelsAndFlipsRows) {
   EncodedImage e;
   std::string error;
   ImageBuffer b = gradient();
-  b.pixels[3] = 0.5f;  // raster (0, 0): alpha 0.5, colour (0, 0, 2.5) premultiplied
+  b.pixels[1] = 0.2f;  // raster (0, 0): alpha 0.5, colour (0, 0.2, 2.5) premultiplied
+  b.pixels[3] = 0.5f;
   ASSERT_TRUE(encodeImage(b, s, e, error)) << error;
   EXPECT_EQ(e.channels, 3);
   EXPECT_EQ(e.type, SampleType::UInt16);
@@ -274,8 +296,8 @@ TEST(ImageWriter, EncodingPicksChannelsAndFlipsRows) {
   EXPECT_FALSE(e.associatedAlpha);
   ASSERT_EQ(e.pixels.size(), size_t(4 * 3 * 3));
   const float* bottomLeft = &e.pixels[size_t(2) * 4 * 3];
-  EXPECT_FLOAT_EQ(bottomLeft[1], 0.0f);
-  EXPECT_FLOAT_EQ(bottomLeft[2], 1.0f);  // 2.5 / 0.5 un-premultiplied, then clipped
+  EXPECT_FLOAT_EQ(bottomLeft[1], 0.4f);  // 0.2 / 0.5 un-premultiplied
+  EXPECT_FLOAT_EQ(bottomLeft[2], 1.0f);  // 2.5 / 0.5, then clipped
   s.dataType = "a_fp";
   ASSERT_TRUE(encodeImage(b, s, e, error)) << error;
   EXPECT_EQ(e.channelNames, (std::vector<std::string>{"A"}));

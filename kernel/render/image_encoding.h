@@ -1,7 +1,7 @@
 // What an output statement asks of a rendered image, applied before any file is written:
 // mental ray's data type picks the channels and the sample type, and the options
 // premultiply, gamma, colorclip, desaturate and dither change the values. The result is
-// what every file writer (the OpenEXR one, the OpenImageIO one) stores as it is.
+// what every file writer (OpenEXR, PNG, OpenImageIO) stores as it is.
 #pragma once
 
 #include <string>

@@ -21,7 +21,8 @@ const ImageFilesModule* imageFilesModule(std::string& error) {
     module.writeExr = reinterpret_cast<decltype(module.writeExr)>(dlsym(handle, "sandray_write_exr"));
     module.writePng = reinterpret_cast<decltype(module.writePng)>(dlsym(handle, "sandray_write_png"));
     loaded = module.writeExr && module.writePng;
-    if (!loaded) problem = "the image file module " + path + " lacks its entry points";
+    if (!loaded)
+      problem = "the image file module " + path + " lacks " + (module.writeExr ? "sandray_write_png" : "sandray_write_exr");
   });
   if (!loaded) error = problem;
   return loaded ? &module : nullptr;

@@ -39,14 +39,14 @@ bool writeFile(const EncodedImage& encoded, const std::string& format, const std
 }  // namespace
 
 bool writeImage(const ImageBuffer& image, const OutputSettings& settings, std::string& error) {
-  EncodedImage encoded;
-  if (!encodeImage(image, settings, encoded, error)) return false;
   const std::string fileType = settings.fileType.empty() ? extensionOf(settings.path) : settings.fileType;
   const std::string format = formatForFileType(fileType);
   if (format.empty()) {
     error = "unknown file type \"" + fileType + "\" for \"" + settings.path + "\"";
     return false;
   }
+  EncodedImage encoded;
+  if (!encodeImage(image, settings, encoded, error)) return false;
   const std::string temporary = temporaryPathBeside(settings.path, fileType);
   std::string why;
   bool ok = writeFile(encoded, format, temporary, why);

@@ -1,5 +1,6 @@
-// The renderer's own modules (the OpenEXR and OpenImageIO image modules), which are loaded
-// on first use so that a process pays for their libraries only when it needs them.
+// The renderer's own modules (the image file module for OpenEXR and PNG, the OpenImageIO
+// module), which are loaded on first use so that a process pays for their libraries only when
+// it needs them. $SANDRAY_IMAGE_FILES_MODULE and $SANDRAY_OIIO_MODULE name others to load.
 #pragma once
 
 #include <string>

@@ -22,7 +22,7 @@ const OiioModule* oiioModule(std::string& error) {
     void* handle = openModule(path, "image", problem);
     if (!handle) return;
     auto get = [&](const char* name) { return dlsym(handle, name); };
-    module.writeImage = reinterpret_cast<decltype(module.writeImage)>(get("sandray_oiio_write_image"));
+    module.writeImage = reinterpret_cast<decltype(module.writeImage)>(get("sandray_oiio_write_encoded_image"));
     module.createTextures = reinterpret_cast<decltype(module.createTextures)>(get("sandray_oiio_textures_create"));
     module.destroyTextures = reinterpret_cast<decltype(module.destroyTextures)>(get("sandray_oiio_textures_destroy"));
     module.lookup = reinterpret_cast<decltype(module.lookup)>(get("sandray_oiio_textures_lookup"));

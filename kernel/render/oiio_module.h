@@ -1,7 +1,7 @@
 // OpenImageIO lives in a module of its own (sandray_oiio.so), loaded the first time an
-// image other than OpenEXR is written or a texture is read: linking it costs every process
-// 0.33 s and 130 MB at start (../shared/DEPS.md §9), which a sandbox worker of a scene
-// without textures, a render to OpenEXR, or a run that only parses, need not pay.
+// image other than OpenEXR or PNG is written or a texture is read: linking it costs every
+// process 0.33 s and 130 MB at start (../shared/DEPS.md §9), which a sandbox worker of a
+// scene without textures, a render to OpenEXR or PNG, or a run that only parses, need not pay.
 #pragma once
 
 #include <string>
@@ -15,7 +15,7 @@ namespace sandray::render {
 
 // The module's entry points (kernel/render/oiio/).
 struct OiioModule {
-  // Writes `image` as it is to `path` in OpenImageIO's `format` ("png", "tiff", ...).
+  // Writes `image` as it is to `path` in OpenImageIO's `format` ("tiff", "targa", ...).
   bool (*writeImage)(const EncodedImage* image, const std::string* format, const std::string* path,
                      std::string* error);
   void* (*createTextures)();

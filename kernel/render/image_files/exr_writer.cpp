@@ -8,6 +8,7 @@
 #include <ImfThreading.h>
 #include <half.h>
 
+#include <algorithm>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -31,16 +32,19 @@ bool writeExr(const EncodedImage& image, const std::string& path, std::string& e
     error = "the encoded image does not match its size";
     return false;
   }
-  std::vector<half> halves;
-  if (!floats) halves.assign(image.pixels.begin(), image.pixels.end());
-  char* base = floats ? reinterpret_cast<char*>(const_cast<float*>(image.pixels.data()))
-                      : reinterpret_cast<char*>(halves.data());
   const size_t sampleBytes = floats ? sizeof(float) : sizeof(half);
   const size_t xStride = sampleBytes * image.channels, yStride = xStride * image.width;
   try {
+    std::vector<half> halves;
+    if (!floats) halves.assign(image.pixels.begin(), image.pixels.end());
+    char* base = floats ? reinterpret_cast<char*>(const_cast<float*>(image.pixels.data()))
+                        : reinterpret_cast<char*>(halves.data());
     startCompressionThreads();
     Imf::Header header(image.width, image.height);
     header.compression() = Imf::ZIP_COMPRESSION;
+    // OpenImageIO's level (and OpenEXR 3.1's default), which sandray's files had before: level
+    // 6 made the benchmark scene's 1920 x 1440 float image 0.3% smaller in about the same time.
+    header.zipCompressionLevel() = 4;
     Imf::FrameBuffer frame;
     for (int c = 0; c < image.channels; ++c) {
       const char* name = image.channelNames[c].c_str();

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <vector>
 
 namespace sandray::render {
@@ -35,32 +36,49 @@ std::vector<uint8_t> pngSamples(const EncodedImage& image, int bytesPerSample) {
   return bytes;
 }
 
+// What libpng said: it warns of the cause (a size over its limits, say) before it fails with
+// a general error, and a failed write leaves its reason in errno.
+struct PngMessages {
+  std::string warning;
+  std::string error;
+};
+
 void onPngError(png_structp png, png_const_charp message) {
-  *static_cast<std::string*>(png_get_error_ptr(png)) = message ? message : "libpng failed";
+  auto* said = static_cast<PngMessages*>(png_get_error_ptr(png));
+  const int writeErrno = errno;
+  said->error = message ? message : "libpng failed";
+  if (said->error == "Write Error" && writeErrno != 0) said->error += std::string(": ") + std::strerror(writeErrno);
+  if (!said->warning.empty()) said->error += " (" + said->warning + ")";
   png_longjmp(png, 1);
 }
 
-void onPngWarning(png_structp, png_const_charp) {}
+void onPngWarning(png_structp png, png_const_charp message) {
+  static_cast<PngMessages*>(png_get_error_ptr(png))->warning = message ? message : "";
+}
 
 // libpng reports errors by longjmp back here; nothing between the setjmp and the calls that
-// may jump owns a resource or changes a local read afterwards.
+// may jump owns a resource or changes a local of this function (what libpng says goes to the
+// caller's `said`).
 bool encodePng(std::FILE* file, const EncodedImage& image, int bitDepth, std::vector<png_bytep>& rows,
-               std::string& error) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, onPngError, onPngWarning);
-  if (!png) {
-    error = "libpng cannot start";
+               PngMessages& said) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &said, onPngError, onPngWarning);
+  if (!png) return false;
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
     return false;
   }
-  png_infop info = png_create_info_struct(png);
-  if (!info || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, info ? &info : nullptr);
-    if (error.empty()) error = "libpng cannot start";
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
     return false;
   }
   const int colourType = image.channels == 4   ? PNG_COLOR_TYPE_RGB_ALPHA
                          : image.channels == 3 ? PNG_COLOR_TYPE_RGB
                                                : PNG_COLOR_TYPE_GRAY;
   png_init_io(png, file);
+  // libpng's own default limit is a million pixels a side; PNG's is 2^31 - 1.
+  png_set_user_limits(png, 0x7fffffff, 0x7fffffff);
+  errno = 0;
   png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), bitDepth, colourType,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
@@ -87,7 +105,9 @@ bool writePng(const EncodedImage& image, const std::string& path, std::string& e
     error = std::strerror(errno);
     return false;
   }
-  bool ok = encodePng(file, image, 8 * bytesPerSample, rows, error);
+  PngMessages said;
+  bool ok = encodePng(file, image, 8 * bytesPerSample, rows, said);
+  if (!ok) error = said.error.empty() ? "libpng cannot start" : said.error;
   if (std::fclose(file) != 0 && ok) {
     error = std::strerror(errno);
     ok = false;
@@ -100,5 +120,10 @@ bool writePng(const EncodedImage& image, const std::string& path, std::string& e
 
 extern "C" SANDRAY_IMAGE_FILES_EXPORT bool sandray_write_png(const sandray::render::EncodedImage* image,
                                                              const std::string* path, std::string* error) {
-  return sandray::render::writePng(*image, *path, *error);
+  try {
+    return sandray::render::writePng(*image, *path, *error);
+  } catch (const std::bad_alloc&) {
+    *error = "not enough memory for the image's PNG rows";
+    return false;
+  }
 }

@@ -45,8 +45,8 @@ bool writeImageWithOiio(const EncodedImage& image, const std::string& format, co
 }  // namespace
 }  // namespace sandray::render
 
-extern "C" SANDRAY_OIIO_EXPORT bool sandray_oiio_write_image(const sandray::render::EncodedImage* image,
-                                                            const std::string* format, const std::string* path,
-                                                            std::string* error) {
+extern "C" SANDRAY_OIIO_EXPORT bool sandray_oiio_write_encoded_image(const sandray::render::EncodedImage* image,
+                                                                    const std::string* format,
+                                                                    const std::string* path, std::string* error) {
   return sandray::render::writeImageWithOiio(*image, *format, *path, *error);
 }
