@@ -50,7 +50,8 @@ add_library(sandray_oiio MODULE render/oiio/oiio_image_writer.cpp render/oiio/oi
 set_target_properties(sandray_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
 target_include_directories(sandray_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sandray_oiio PRIVATE OpenImageIO::OpenImageIO sandray::warnings)
-add_library(sandray_image_files MODULE render/image_files/exr_writer.cpp render/image_files/png_writer.cpp)
+add_library(sandray_image_files MODULE render/image_files/exr_writer.cpp render/image_files/half_conversion.cpp
+            render/image_files/png_writer.cpp)
 set_target_properties(sandray_image_files PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
 target_include_directories(sandray_image_files PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sandray_image_files PRIVATE OpenEXR::OpenEXR PNG::PNG sandray::warnings)

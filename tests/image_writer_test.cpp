@@ -5,9 +5,12 @@
 #include <unistd.h>
 
 #include <OpenImageIO/imageio.h>
+#include <half.h>
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
+#include <limits>
 
 #include "render/image_encoding.h"
 #include "render/image_files_module.h"
@@ -275,6 +278,32 @@ TEST(ImageWriter, APngWriteThatFailsSaysWhy) {
   if (access(full.c_str(), W_OK) != 0) GTEST_SKIP() << "no /dev/full";
   EXPECT_FALSE(files->writePng(&e, &full, &error));
   EXPECT_NE(error.find("No space left on device"), std::string::npos) << error;
+}
+
+// Half channels hold exactly Imath's conversion of each value (the writer converts eight at a
+// time where the processor can): rounding to nearest even, denormals, overflow to infinity,
+// infinities, NaN and the sign of zero.
+TEST(ImageWriter, HalfExrHoldsImathsConversionOfEveryValue) {
+  const float specials[] = {0.0f, -0.0f, 1.0f / 3, -2.5f, 65504.0f, 65519.0f, 65520.0f, 1e-7f, 6.0e-8f, 3.0e-8f,
+                            1.00048828125f, 1.000732421875f, std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(), 1e30f};
+  ImageBuffer b;
+  b.width = 7;  // 28 values: more than the eight a conversion step takes, and not a multiple of it
+  b.height = 1;
+  for (int i = 0; i < b.width * 4; ++i) b.pixels.push_back(specials[i % std::size(specials)] * (i < 16 ? 1.0f : 0.75f));
+  OutputSettings s;
+  s.dataType = "rgba_h";
+  s.path = temporaryPath("halves.exr");
+  std::string error;
+  ASSERT_TRUE(writeImage(b, s, error)) << error;
+  auto in = OIIO::ImageInput::open(s.path);
+  ASSERT_TRUE(in);
+  std::vector<half> stored(b.pixels.size());
+  ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::HALF, stored.data()));
+  in->close();
+  for (size_t i = 0; i < stored.size(); ++i)
+    EXPECT_EQ(stored[i].bits(), half(b.pixels[i]).bits()) << "value " << i << ": " << b.pixels[i];
+  std::remove(s.path.c_str());
 }
 
 // What every writer is handed: the data type's channels, names and sample type, rows from

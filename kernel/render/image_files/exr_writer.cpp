@@ -14,6 +14,9 @@
 #include <thread>
 #include <vector>
 
+#include "base/huge_page_allocator.h"
+#include "render/image_files/half_conversion.h"
+
 namespace sandray::render {
 namespace {
 
@@ -35,8 +38,8 @@ bool writeExr(const EncodedImage& image, const std::string& path, std::string& e
   const size_t sampleBytes = floats ? sizeof(float) : sizeof(half);
   const size_t xStride = sampleBytes * image.channels, yStride = xStride * image.width;
   try {
-    std::vector<half> halves;
-    if (!floats) halves.assign(image.pixels.begin(), image.pixels.end());
+    std::vector<half, HugePageAllocator<half>> halves(floats ? 0 : count);  // huge pages: PixelVector's reason
+    if (!floats) floatsToHalves(image.pixels.data(), halves.data(), count);
     char* base = floats ? reinterpret_cast<char*>(const_cast<float*>(image.pixels.data()))
                         : reinterpret_cast<char*>(halves.data());
     startCompressionThreads();
