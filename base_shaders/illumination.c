@@ -54,9 +54,14 @@ void base_illuminate(miColor* result, miState* state, const miColor* ambience, c
             }
         }
         if (samples > 0) {
-            result->r += sum.r / samples;
-            result->g += sum.g / samples;
-            result->b += sum.b / samples;
+            /* One scalar division and three products: GCC packed the three divisions into a
+             * divps fed by wide loads of sum and result just after their scalar stores, and
+             * there a profile found two thirds of this shader's time (a store-forwarding stall,
+             * most likely). bench/scenes/aa.mi at 1920 x 1440, uniform 16: 2.49 s to 2.25 s. */
+            const miScalar share = 1.0f / (miScalar)samples;
+            result->r += sum.r * share;
+            result->g += sum.g * share;
+            result->b += sum.b * share;
         }
     }
     if (indirect) {

@@ -102,10 +102,11 @@ DLLEXPORT miBoolean mib_illum_hair(miColor* result, miState* state, struct mib_i
             sum.g += (d * diffuse.g + s * specular.g) * color.g;
             sum.b += (d * diffuse.b + s * specular.b) * color.b;
         }
-        if (samples > 0) {
-            result->r += sum.r / samples;
-            result->g += sum.g / samples;
-            result->b += sum.b / samples;
+        if (samples > 0) { /* one division: see base_illuminate */
+            const miScalar share = 1.0f / (miScalar)samples;
+            result->r += sum.r * share;
+            result->g += sum.g * share;
+            result->b += sum.b * share;
         }
     }
     return miTRUE;
