@@ -68,7 +68,7 @@ bool CameraModel::configure(const CameraSettings& settings, const char** problem
   return true;
 }
 
-Ray CameraModel::primaryRay(float rasterX, float rasterY) const {
+void CameraModel::primaryRay(float rasterX, float rasterY, Ray& r) const {
   // The film spans `aperture` across the image width and aperture / aspect across its height.
   float filmWidth = s_.aperture;
   float filmHeight = s_.aperture / s_.aspect;
@@ -83,12 +83,10 @@ Ray CameraModel::primaryRay(float rasterX, float rasterY) const {
     direction = normalized(Vec3{fx, fy, -s_.focal});
     scale = 1.0f / -direction.z;
   }
-  Ray r;
   r.origin = transformPoint(cameraToWorld_, origin);
   r.direction = normalized(transformVector(cameraToWorld_, direction));
   r.tnear = s_.clipNear * scale;
   r.tfar = s_.clipFar * scale;
-  return r;
 }
 
 Vec3 CameraModel::viewAxis() const { return normalized(transformVector(cameraToWorld_, Vec3{0, 0, -1})); }

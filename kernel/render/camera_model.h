@@ -47,7 +47,15 @@ class CameraModel {
   bool configure(const CameraSettings& settings, const char** problem);
 
   // The eye ray through raster position (x, y), in world space.
-  Ray primaryRay(float rasterX, float rasterY) const;
+  Ray primaryRay(float rasterX, float rasterY) const {
+    Ray r;
+    primaryRay(rasterX, rasterY, r);
+    return r;
+  }
+  // The same, written into `out` field by field. For batches of rays: a Ray returned by value
+  // from this (out-of-line) function was copied into place with wide loads of its narrow stores,
+  // which stalled the eye rays' loop (docs/benchmarks.md).
+  void primaryRay(float rasterX, float rasterY, Ray& out) const;
   // The direction the camera looks in (camera space -Z), in world space, unit length.
   Vec3 viewAxis() const;
   // Whether pixel (px, py) lies inside the camera's window.

@@ -139,7 +139,7 @@ void Renderer::sampleMany(int count, const float* xy, float* values, uint8_t* an
   // zero its rays again.
   if (hits.size() < size_t(count)) hits.resize(size_t(count)), rays.resize(size_t(count));
   for (int k = 0; k < count; ++k) {
-    rays[k] = eyeCamera_->primaryRay(xy[2 * k], xy[2 * k + 1]);
+    eyeCamera_->primaryRay(xy[2 * k], xy[2 * k + 1], rays[k]);
     hits[k] = rayHitFor(rays[k], kEyeRays);
   }
   RTCIntersectContext context;

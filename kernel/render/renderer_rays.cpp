@@ -157,12 +157,14 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
   // Per-vertex data, interpolated: every texture space with its bump basis, the surface
   // derivatives (object-space vectors carried to world space like the normal).
   miVector spaces[kMaxTextureSpaces], bumpU[kMaxTextureSpaces], bumpV[kMaxTextureSpaces], derivs[5];
-  for (size_t k = mesh.textureSpaces; k < size_t(kMaxTextureSpaces); ++k) spaces[k] = bumpU[k] = bumpV[k] = miVector{0, 0, 0};
   auto interpolate = [&](const ArenaArray<float>& data, size_t stride, size_t at) {
     const float *a0 = &data[i0 * stride + at], *a1 = &data[i1 * stride + at], *a2 = &data[i2 * stride + at];
     return Vec3{w * a0[0] + u * a1[0] + v * a2[0], w * a0[1] + u * a1[1] + v * a2[1], w * a0[2] + u * a1[2] + v * a2[2]};
   };
   if (const size_t n = mesh.textureSpaces; n > 0) {
+    // The spaces past the mesh's read as zero. Only here: without texture spaces the lists are
+    // not handed out, and zeroing them was a tenth of the time of every hit.
+    for (size_t k = n; k < size_t(kMaxTextureSpaces); ++k) spaces[k] = bumpU[k] = bumpV[k] = miVector{0, 0, 0};
     for (size_t k = 0; k < n; ++k) {
       spaces[k] = mv(interpolate(mesh.uvs, 3 * n, 3 * k));
       if (!mesh.bumps.empty()) {
