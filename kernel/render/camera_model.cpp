@@ -65,6 +65,7 @@ bool CameraModel::configure(const CameraSettings& settings, const char** problem
   if (!s_.orthographic && !(s_.focal > 0)) return bad("the focal length must be positive");
   if (!(s_.clipFar > s_.clipNear)) return bad("the far clipping distance must exceed the near one");
   if (!invert(s_.worldToCamera, cameraToWorld_)) return bad("the camera instance's transform is singular");
+  eye_ = transformPoint(cameraToWorld_, Vec3{0, 0, 0});
   return true;
 }
 
@@ -74,17 +75,20 @@ void CameraModel::primaryRay(float rasterX, float rasterY, Ray& r) const {
   float filmHeight = s_.aperture / s_.aspect;
   float fx = (rasterX - 0.5f * s_.xResolution - s_.xOffset) * filmWidth / s_.xResolution;
   float fy = (rasterY - 0.5f * s_.yResolution - s_.yOffset) * filmHeight / s_.yResolution;
-  Vec3 origin, direction;
-  float scale = 1;  // clip distances are along the view axis
   if (s_.orthographic) {
-    origin = Vec3{fx, fy, 0};
-    direction = Vec3{0, 0, -1};
-  } else {
-    direction = normalized(Vec3{fx, fy, -s_.focal});
-    scale = 1.0f / -direction.z;
+    r.origin = transformPoint(cameraToWorld_, Vec3{fx, fy, 0});
+    r.direction = normalized(transformVector(cameraToWorld_, Vec3{0, 0, -1}));
+    r.tnear = s_.clipNear;
+    r.tfar = s_.clipFar;
+    return;
   }
-  r.origin = transformPoint(cameraToWorld_, origin);
-  r.direction = normalized(transformVector(cameraToWorld_, direction));
+  // Clip distances are along the view axis, and the unit direction's -z is focal / length, so
+  // along the ray they are length / focal times longer. The camera-space direction is not
+  // normalized on its own: the world-space one is (one square root a ray, not two).
+  const float length = std::sqrt(fx * fx + fy * fy + s_.focal * s_.focal);
+  const float scale = length / s_.focal;
+  r.origin = eye_;
+  r.direction = normalized(transformVector(cameraToWorld_, Vec3{fx, fy, -s_.focal}));
   r.tnear = s_.clipNear * scale;
   r.tfar = s_.clipFar * scale;
 }

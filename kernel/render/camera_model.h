@@ -65,6 +65,7 @@ class CameraModel {
  private:
   CameraSettings s_;
   Matrix4 cameraToWorld_{};
+  Vec3 eye_;  // the camera's origin in world space
 };
 
 // Inverts a 4x4 matrix (row vectors); false if it is singular.
