@@ -85,6 +85,33 @@ TEST(CameraModel, TheInstanceTransformIsWorldToCamera) {
   EXPECT_FLOAT_EQ(r.tfar, 10.0f);
 }
 
+// mental ray's clip planes are distances along the view axis: an off-axis ray's tnear and
+// tfar end on the planes z = -near and z = -far of camera space, whatever the camera's
+// rotation and position.
+TEST(CameraModel, ClipDistancesAreAlongTheViewAxis) {
+  CameraSettings s;
+  s.focal = 1.2f;
+  s.aperture = 1.6f;
+  s.aspect = 1.5f;
+  s.xResolution = 300;
+  s.yResolution = 200;
+  s.clipNear = 0.5f;
+  s.clipFar = 40;
+  const float c = std::cos(0.4f), n = std::sin(0.4f);  // turned about y, then moved
+  s.worldToCamera = {c, 0, n, 0, 0, 1, 0, 0, -n, 0, c, 0, 2, -1, -7, 1};
+  CameraModel camera;
+  ASSERT_TRUE(camera.configure(s, nullptr));
+  for (float x : {0.0f, 37.5f, 300.0f})
+    for (float y : {0.0f, 200.0f}) {
+      Ray r = camera.primaryRay(x, y);
+      for (float t : {r.tnear, r.tfar}) {
+        const Vec3 world{r.origin.x + t * r.direction.x, r.origin.y + t * r.direction.y, r.origin.z + t * r.direction.z};
+        const float depth = -transformPoint(s.worldToCamera, world).z;
+        EXPECT_NEAR(depth, t == r.tnear ? s.clipNear : s.clipFar, 2e-5f * s.clipFar) << x << " " << y;
+      }
+    }
+}
+
 TEST(CameraModel, BadSettingsAreRejected) {
   CameraSettings s;
   s.aperture = 0;
