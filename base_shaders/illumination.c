@@ -54,10 +54,8 @@ void base_illuminate(miColor* result, miState* state, const miColor* ambience, c
             }
         }
         if (samples > 0) {
-            /* One scalar division and three products: GCC packed the three divisions into a
-             * divps fed by wide loads of sum and result just after their scalar stores, and
-             * there a profile found two thirds of this shader's time (a store-forwarding stall,
-             * most likely). bench/scenes/aa.mi at 1920 x 1440, uniform 16: 2.49 s to 2.25 s. */
+            /* One division and three products: the three divisions GCC made of this took two
+             * thirds of mib_illum_lambert's time (docs/benchmarks.md). */
             const miScalar share = 1.0f / (miScalar)samples;
             result->r += sum.r * share;
             result->g += sum.g * share;

@@ -281,11 +281,11 @@ TEST(ImageWriter, APngWriteThatFailsSaysWhy) {
 }
 
 // Half channels hold exactly Imath's conversion of each value (the writer converts eight at a
-// time where the processor can): rounding to nearest even, denormals, overflow to infinity,
-// infinities, NaN and the sign of zero.
+// time where the processor can): rounding to nearest even (ties both ways), denormals, overflow
+// to infinity, infinities, a quiet NaN and the sign of zero.
 TEST(ImageWriter, HalfExrHoldsImathsConversionOfEveryValue) {
   const float specials[] = {0.0f, -0.0f, 1.0f / 3, -2.5f, 65504.0f, 65519.0f, 65520.0f, 1e-7f, 6.0e-8f, 3.0e-8f,
-                            1.00048828125f, 1.000732421875f, std::numeric_limits<float>::infinity(),
+                            1.00048828125f, 1.000732421875f, 1.00146484375f, std::numeric_limits<float>::infinity(),
                             -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(), 1e30f};
   ImageBuffer b;
   b.width = 7;  // 28 values: more than the eight a conversion step takes, and not a multiple of it

@@ -107,7 +107,8 @@ TEST(CameraModel, ClipDistancesAreAlongTheViewAxis) {
       for (float t : {r.tnear, r.tfar}) {
         const Vec3 world{r.origin.x + t * r.direction.x, r.origin.y + t * r.direction.y, r.origin.z + t * r.direction.z};
         const float depth = -transformPoint(s.worldToCamera, world).z;
-        EXPECT_NEAR(depth, t == r.tnear ? s.clipNear : s.clipFar, 2e-5f * s.clipFar) << x << " " << y;
+        const float plane = t == r.tnear ? s.clipNear : s.clipFar;
+        EXPECT_NEAR(depth, plane, 4e-6f * (plane + 10)) << x << " " << y;
       }
     }
 }

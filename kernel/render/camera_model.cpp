@@ -84,7 +84,7 @@ void CameraModel::primaryRay(float rasterX, float rasterY, Ray& r) const {
   }
   // Clip distances are along the view axis, and the unit direction's -z is focal / length, so
   // along the ray they are length / focal times longer. The camera-space direction is not
-  // normalized on its own: the world-space one is (one square root a ray, not two).
+  // normalized on its own: the world-space one is.
   const float length = std::sqrt(fx * fx + fy * fy + s_.focal * s_.focal);
   const float scale = length / s_.focal;
   r.origin = eye_;

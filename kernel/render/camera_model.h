@@ -52,9 +52,8 @@ class CameraModel {
     primaryRay(rasterX, rasterY, r);
     return r;
   }
-  // The same, written into `out` field by field. For batches of rays: a Ray returned by value
-  // from this (out-of-line) function was copied into place with wide loads of its narrow stores,
-  // which stalled the eye rays' loop (docs/benchmarks.md).
+  // The same ray, written into every field of `out` (for batches: faster than a copy of the
+  // returned one, docs/benchmarks.md).
   void primaryRay(float rasterX, float rasterY, Ray& out) const;
   // The direction the camera looks in (camera space -Z), in world space, unit length.
   Vec3 viewAxis() const;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <vector>
 
 #include "base/cache_line_allocator.h"
@@ -181,6 +182,7 @@ bool Renderer::shadeHit(const Ray& ray, RTCRayHit& rh, const RaySource& from, mi
   }
   if (const size_t n = mesh.derivCount; n > 0) {
     for (size_t k = 0; k < n; ++k) derivs[k] = mv(transformVector(si.localToWorld, interpolate(mesh.derivs, 3 * n, 3 * k)));
+    for (size_t k = n; k < std::size(derivs); ++k) derivs[k] = miVector{0, 0, 0};  // the ones the mesh lacks read as zero
     state.derivs = derivs;
   }
   HitTriangle triangle{&mesh, prim};

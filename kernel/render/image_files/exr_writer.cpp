@@ -27,6 +27,19 @@ void startCompressionThreads() {
   std::call_once(once, [] { Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency()))); });
 }
 
+// The half samples of an image, every one written by floatsToHalves: a vector would zero them
+// all first. In huge pages, for PixelVector's reason (image_writer.h).
+struct HalfBuffer {
+  explicit HalfBuffer(size_t n) : count(n), data(n ? HugePageAllocator<half>().allocate(n) : nullptr) {}
+  ~HalfBuffer() {
+    if (data) HugePageAllocator<half>().deallocate(data, count);
+  }
+  HalfBuffer(const HalfBuffer&) = delete;
+  HalfBuffer& operator=(const HalfBuffer&) = delete;
+  size_t count;
+  half* data;
+};
+
 bool writeExr(const EncodedImage& image, const std::string& path, std::string& error) {
   const bool floats = image.type == SampleType::Float;
   const Imf::PixelType pixelType = floats ? Imf::FLOAT : Imf::HALF;
@@ -38,10 +51,10 @@ bool writeExr(const EncodedImage& image, const std::string& path, std::string& e
   const size_t sampleBytes = floats ? sizeof(float) : sizeof(half);
   const size_t xStride = sampleBytes * image.channels, yStride = xStride * image.width;
   try {
-    std::vector<half, HugePageAllocator<half>> halves(floats ? 0 : count);  // huge pages: PixelVector's reason
-    if (!floats) floatsToHalves(image.pixels.data(), halves.data(), count);
+    HalfBuffer halves(floats ? 0 : count);
+    if (!floats) floatsToHalves(image.pixels.data(), halves.data, count);
     char* base = floats ? reinterpret_cast<char*>(const_cast<float*>(image.pixels.data()))
-                        : reinterpret_cast<char*>(halves.data());
+                        : reinterpret_cast<char*>(halves.data);
     startCompressionThreads();
     Imf::Header header(image.width, image.height);
     header.compression() = Imf::ZIP_COMPRESSION;

@@ -2,8 +2,6 @@
 
 #include <immintrin.h>
 
-#include <cstdint>
-
 namespace sandray::render {
 namespace {
 

@@ -1,7 +1,8 @@
-// Float to OpenEXR's half, for a whole image at once: with the processor's F16C
-// instructions where it has them (eight values an instruction; Imath's per-value conversion
-// took about a sixth of writing a 1920 x 1080 half image), Imath's conversion elsewhere. Both
-// round to nearest even and keep infinities and NaNs, so the bits are the same.
+// Float to OpenEXR's half, for a whole image at once (`in` and `out` must not overlap; safe on
+// any thread): with the processor's F16C instructions where it has them, eight values an
+// instruction, and Imath's conversion elsewhere. Both round to nearest even and give the same
+// bits for every finite value, infinity and quiet NaN; a signalling NaN comes out quieted by
+// F16C, where Imath keeps its bits.
 #pragma once
 
 #include <half.h>
