@@ -356,6 +356,13 @@ TEST(Renderer, StatesCarryEveryTextureSpaceDerivativesAndLabels) {
   EXPECT_FLOAT_EQ(vectors[0], -1.0f);
   EXPECT_FLOAT_EQ(vectors[1], 2.25f);
   EXPECT_FLOAT_EQ(vectors[2], 0.299f);
+  // The quad has two derivatives (dP/du, dP/dv); the three a state can hold past them read as
+  // zero (mib_texture_vector's select -7 to -9 reads them).
+  session.run.text("incremental material \"m\" \"t_derivs\" () end material\nrender \"root\" \"cam_i\" \"opt\"\n", "td.mi");
+  ASSERT_TRUE(session.run.errors().empty()) << session.run.errors().front();
+  const float* derivs = &session.renderer.image().pixels[(size_t(4) * 8 + 1) * 4];
+  EXPECT_FLOAT_EQ(derivs[0], 0.0f);
+  EXPECT_FLOAT_EQ(derivs[1], 10.0f);  // vector 9 (0 5 0) through the instance's scale by 2
 }
 
 TEST(Renderer, CameraOutputsAreWritten) {

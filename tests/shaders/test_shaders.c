@@ -1,6 +1,7 @@
 /* Shaders for the plugin host tests, written against sandray's shader.h as any
  * mental ray shader library would be. Each records what happened to it in a log
  * that the tests read through test_log(). */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -431,6 +432,25 @@ DLLEXPORT miBoolean t_spaces(miColor* result, miState* state, void* p) {
   result->g = state->bump_x_list ? state->bump_x_list[1].x : -1;
   result->b = state->derivs ? state->derivs[0].x : -1;
   result->a = (miScalar)state->label;
+  return miTRUE;
+}
+
+/* t_derivs: the surface derivatives past the first two (dP/du, dP/dv): r = the sum of the
+   absolute x, y, z of derivs[2] to derivs[4], which a mesh with two reads as zero; g = derivs[1].y;
+   -1 without derivatives */
+DLLEXPORT int t_derivs_version(void) { return 1; }
+DLLEXPORT miBoolean t_derivs(miColor* result, miState* state, void* p) {
+  int k;
+  (void)p;
+  result->r = result->g = -1;
+  if (state->derivs) {
+    result->r = 0;
+    for (k = 2; k < 5; ++k)
+      result->r += fabsf(state->derivs[k].x) + fabsf(state->derivs[k].y) + fabsf(state->derivs[k].z);
+    result->g = state->derivs[1].y;
+  }
+  result->b = 0;
+  result->a = 1;
   return miTRUE;
 }
 
