@@ -66,6 +66,7 @@ bool CameraModel::configure(const CameraSettings& settings, const char** problem
   if (!(s_.clipFar > s_.clipNear)) return bad("the far clipping distance must exceed the near one");
   if (!invert(s_.worldToCamera, cameraToWorld_)) return bad("the camera instance's transform is singular");
   eye_ = transformPoint(cameraToWorld_, Vec3{0, 0, 0});
+  viewAxis_ = normalized(transformVector(cameraToWorld_, Vec3{0, 0, -1}));
   return true;
 }
 
@@ -77,7 +78,7 @@ void CameraModel::primaryRay(float rasterX, float rasterY, Ray& r) const {
   float fy = (rasterY - 0.5f * s_.yResolution - s_.yOffset) * filmHeight / s_.yResolution;
   if (s_.orthographic) {
     r.origin = transformPoint(cameraToWorld_, Vec3{fx, fy, 0});
-    r.direction = normalized(transformVector(cameraToWorld_, Vec3{0, 0, -1}));
+    r.direction = viewAxis_;
     r.tnear = s_.clipNear;
     r.tfar = s_.clipFar;
     return;
@@ -93,7 +94,6 @@ void CameraModel::primaryRay(float rasterX, float rasterY, Ray& r) const {
   r.tfar = s_.clipFar * scale;
 }
 
-Vec3 CameraModel::viewAxis() const { return normalized(transformVector(cameraToWorld_, Vec3{0, 0, -1})); }
 
 bool CameraModel::inWindow(int px, int py) const {
   return px >= s_.windowXl && px < s_.windowXh && py >= s_.windowYl && py < s_.windowYh;

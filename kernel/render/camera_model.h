@@ -56,7 +56,7 @@ class CameraModel {
   // returned one, docs/benchmarks.md).
   void primaryRay(float rasterX, float rasterY, Ray& out) const;
   // The direction the camera looks in (camera space -Z), in world space, unit length.
-  Vec3 viewAxis() const;
+  Vec3 viewAxis() const { return viewAxis_; }
   // Whether pixel (px, py) lies inside the camera's window.
   bool inWindow(int px, int py) const;
   const CameraSettings& settings() const { return s_; }
@@ -64,7 +64,8 @@ class CameraModel {
  private:
   CameraSettings s_;
   Matrix4 cameraToWorld_{};
-  Vec3 eye_;  // the camera's origin in world space
+  Vec3 eye_;       // the camera's origin in world space
+  Vec3 viewAxis_;  // camera space -Z in world space, unit length
 };
 
 // Inverts a 4x4 matrix (row vectors); false if it is singular.
