@@ -7,6 +7,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_for_each.h>
 #include <tbb/task_arena.h>
 
 #ifdef SANDRAY_VALGRIND_CLIENT_REQUESTS  // tests/CMakeLists.txt: the sampler's reads check
@@ -238,16 +239,7 @@ class AdaptiveSampler : private LatticeLayout {
           source_.batchDone();
         });
       } else {
-        for (int parity = 0; parity < 2; ++parity) {
-          int rows = (cy1 - cy0 - parity + 1) / 2;
-          tbb::parallel_for(0, rows, [&](int r) {
-            int cy = cy0 + parity + 2 * r;
-            uint64_t taken = 0;
-            sampleRow(cy, taken);
-            samples_ += taken;
-            source_.batchDone();
-          });
-        }
+        sampleBand(cy0, cy1);
       }
       // Points on the band's lower edge may still be refined by the next band.
       int finalRow = cy1 == cellsY_ ? cy1 * cell_ : cy1 * cell_ - 1;
@@ -269,6 +261,31 @@ class AdaptiveSampler : private LatticeLayout {
         lattice_.dropBelow(std::min(firstRowFor(nextPixelRow) - (fromCorners_ ? cell_ : 0), cy1 * cell_));
     }
     return samples_;
+  }
+
+  // Rows [cy0, cy1) of `min` cells (cy0 even). Rows side by side share the lattice row between
+  // them, and a row's refinement traces points on it, so a row is not sampled while a
+  // neighbour is: the rows of even index are sampled first, and a row of odd index as soon as
+  // both its neighbours in the band are done. What a row samples and traces depends only on
+  // its neighbours being done, not on when, so the image is the same whatever the order. A
+  // barrier between the even and the odd rows instead left a thread idle behind one row that
+  // refines a long edge (`samples 0 3` at 1920 x 1440: one row of 54,000 samples among rows
+  // of 500; the odd rows' pass kept two threads 82% busy).
+  void sampleBand(int cy0, int cy1) {
+    // Even rows still to finish beside each odd row.
+    std::vector<std::atomic<uint8_t>> waitingFor(size_t(cy1 - cy0));
+    for (int cy = cy0 + 1; cy < cy1; cy += 2) waitingFor[size_t(cy - cy0)] = uint8_t(1 + (cy + 1 < cy1));
+    std::vector<int> evenRows;
+    for (int cy = cy0; cy < cy1; cy += 2) evenRows.push_back(cy);
+    tbb::parallel_for_each(evenRows.begin(), evenRows.end(), [&](int cy, tbb::feeder<int>& feeder) {
+      uint64_t taken = 0;
+      sampleRow(cy, taken);
+      samples_ += taken;
+      source_.batchDone();
+      if ((cy - cy0) % 2 != 0) return;
+      for (int odd : {cy - 1, cy + 1})
+        if (odd > cy0 && odd < cy1 && waitingFor[size_t(odd - cy0)].fetch_sub(1) == 1) feeder.add(odd);
+    });
   }
 
   // Pixel rows [first, last) of the window, on this thread alone: the cell rows they depend on, sampled.

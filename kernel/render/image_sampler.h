@@ -11,9 +11,10 @@
 // of level max(0, max) around each pixel (where a narrow filter reads only unsplit cells, it
 // weighs their corners instead, which is the same sum without the points).
 //
-// A sample's position and colour depend only on its lattice point, and the order in which
-// cells are worked on is fixed (cell rows of even index, then odd, band by band): the image
-// does not depend on the number of threads. Only a band of lattice rows is held at a
+// A sample's position and colour depend only on its lattice point, and a row of cells is
+// worked on only when neither row beside it is (band by band: the rows of even index, and
+// each of odd index once both its neighbours are done), so what a row traces does not depend
+// on when it runs: the image does not depend on the number of threads. Only a band of lattice rows is held at a
 // time, plus the filter's reach, so memory grows with the width, not the image.
 //
 // Each sample also carries a depth (0: nothing hit). A pixel's depth is the nearest of
