@@ -244,7 +244,9 @@ void antiAliasing(BenchContext& bench) {
   // as it is (no jitter: samples on a regular lattice), then with `jitter 1` for uniform
   // sampling and the adaptive ranges that start at 4 samples a pixel.
   const std::pair<int, int> ranges[] = {{-1, 3}, {0, 3}, {1, 3}, {0, 2}, {1, 2}};
-  const char* const contrasts[] = {"0.5", "0.2", "0.1", "0.05", "0.02"};
+  // 0.4 and 0.3 lie where `samples 1 3` crosses uniform 16's RMSE: interpolating from 0.5 to
+  // 0.2 alone put the crossing 11% earlier than these measure it.
+  const char* const contrasts[] = {"0.5", "0.4", "0.3", "0.2", "0.1", "0.05", "0.02"};
   for (bool jitter : {false, true}) {
     for (int level = 0; level <= 3; ++level) grid.add(jitter, level, level, "-");
     for (auto [minLevel, maxLevel] : ranges) {
@@ -277,7 +279,8 @@ void antiAliasingLarge(BenchContext& bench) {
   const Measured reference = aaReference(bench, grid.scene, kWidth, kHeight, "aa_large_reference");
   for (int level = 0; level <= 3; ++level) grid.add(false, level, level, "-");
   const std::pair<int, int> ranges[] = {{1, 2}, {0, 3}, {1, 3}};
-  const std::vector<const char*> contrasts[] = {{"0.1", "0.05"}, {"0.2", "0.1"}, {"0.5", "0.2"}};
+  // Each range's contrasts around where it crosses uniform 16's RMSE.
+  const std::vector<const char*> contrasts[] = {{"0.1", "0.05"}, {"0.2", "0.15", "0.1"}, {"0.5", "0.25", "0.2"}};
   for (size_t r = 0; r < std::size(ranges); ++r)
     for (const char* contrast : contrasts[r]) grid.add(false, ranges[r].first, ranges[r].second, contrast);
   const std::vector<Measured> measured = grid.render(bench);
