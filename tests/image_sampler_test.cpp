@@ -281,6 +281,35 @@ float ringsAndEdge(float x, float y) {
   return 0.6f * edge(x, y) + (std::fmod(r, 2.7f) < 0.4f ? 0.4f : 0.0f);
 }
 
+// A source whose answers take long in some rows: rows of cells finish in a different order
+// on each run, and a row beside a slow one waits for it.
+class UnevenSource : public FunctionSource {
+ public:
+  using FunctionSource::FunctionSource;
+  bool sample(float x, float y, float values[]) override {
+    if (int(y) % 7 == 3) {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(20);
+      while (std::chrono::steady_clock::now() < until) {
+      }
+    }
+    return FunctionSource::sample(x, y, values);
+  }
+};
+
+TEST(ImageSampler, RowsOfCellsFinishingInAnyOrderGiveTheSameImage) {
+  // Cells of one pixel, refined three levels where thin rings cross them: a row's refinement
+  // traces points on the edges it shares with the rows above and below.
+  SamplingSettings s = settings(0, 3);
+  s.contrast[0] = s.contrast[1] = s.contrast[2] = s.contrast[3] = 0.05f;
+  FunctionSource alone(ringsAndEdge);
+  const std::vector<float> expected = render(s, alone, 1);
+  for (int run = 0; run < 4; ++run) {
+    UnevenSource uneven(ringsAndEdge);
+    EXPECT_EQ(render(s, uneven, 4), expected) << "run " << run;
+    EXPECT_EQ(uneven.count.load(), alone.count.load()) << "run " << run;
+  }
+}
+
 // The window rendered in bands of `height` rows by sampleWindowRows, into the same layout
 // as render(): rgba, then the depth image (none when `depth` is null).
 std::vector<float> renderInBands(const SamplingSettings& s, SampleSource& source, int height, std::vector<float>* depth) {
