@@ -244,8 +244,8 @@ void antiAliasing(BenchContext& bench) {
   // as it is (no jitter: samples on a regular lattice), then with `jitter 1` for uniform
   // sampling and the adaptive ranges that start at 4 samples a pixel.
   const std::pair<int, int> ranges[] = {{-1, 3}, {0, 3}, {1, 3}, {0, 2}, {1, 2}};
-  // 0.4 and 0.3 lie where `samples 1 3` crosses uniform 16's RMSE: interpolating from 0.5 to
-  // 0.2 alone put the crossing 11% earlier than these measure it.
+  // 0.4 and 0.3 lie where `samples 1 3` crosses uniform 16's RMSE, which is then measured, not
+  // interpolated across 0.5 to 0.2 (that put it 11% earlier in one run, 5% later in another).
   const char* const contrasts[] = {"0.5", "0.4", "0.3", "0.2", "0.1", "0.05", "0.02"};
   for (bool jitter : {false, true}) {
     for (int level = 0; level <= 3; ++level) grid.add(jitter, level, level, "-");
