@@ -263,10 +263,10 @@ class AdaptiveSampler : private LatticeLayout {
     return samples_;
   }
 
-  // Rows [cy0, cy1) of `min` cells (cy0 even). Rows side by side share the lattice row between
-  // them, and a row's refinement traces points on it, so a row is not sampled while a
-  // neighbour is: the rows of even index are sampled first, and a row of odd index as soon as
-  // both its neighbours in the band are done. What a row samples and traces depends only on
+  // Rows [cy0, cy1) of `min` cells. Rows side by side share the lattice row between them, and
+  // a row's refinement traces points on it, so a row is not sampled while a neighbour is: the
+  // rows cy0, cy0 + 2, ... are sampled first, and each row between them as soon as both its
+  // neighbours in the band are done (the band before this one is finished). What a row samples and traces depends only on
   // its neighbours being done, not on when, so the image is the same whatever the order. A
   // barrier between the even and the odd rows instead left a thread idle behind one row that
   // refines a long edge (`samples 0 3` at 1920 x 1440: one row of 54,000 samples among rows

@@ -14,8 +14,9 @@
 // A sample's position and colour depend only on its lattice point, and a row of cells is
 // worked on only when neither row beside it is (band by band: the rows of even index, and
 // each of odd index once both its neighbours are done), so what a row traces does not depend
-// on when it runs: the image does not depend on the number of threads. Only a band of lattice rows is held at a
-// time, plus the filter's reach, so memory grows with the width, not the image.
+// on when it runs: the image does not depend on the number of threads. Only a band of
+// lattice rows is held at a time, plus the filter's reach, so memory grows with the width,
+// not the image.
 //
 // Each sample also carries a depth (0: nothing hit). A pixel's depth is the nearest of
 // its own lattice points, unfiltered, as mental ray's depth buffer keeps the frontmost object.
