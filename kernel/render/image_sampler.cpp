@@ -266,11 +266,13 @@ class AdaptiveSampler : private LatticeLayout {
   // Rows [cy0, cy1) of `min` cells. Rows side by side share the lattice row between them, and
   // a row's refinement traces points on it, so a row is not sampled while a neighbour is: the
   // rows cy0, cy0 + 2, ... are sampled first, and each row between them as soon as both its
-  // neighbours in the band are done (the band before this one is finished). What a row samples and traces depends only on
-  // its neighbours being done, not on when, so the image is the same whatever the order. A
-  // barrier between the even and the odd rows instead left a thread idle behind one row that
-  // refines a long edge (`samples 0 3` at 1920 x 1440: one row of 54,000 samples among rows
-  // of 500; the odd rows' pass kept two threads 82% busy).
+  // neighbours in the band are done (a band's last row, when it is one of those, waits for the
+  // row above only: the next band starts after this one ends). Of two neighbours the same one
+  // runs first whatever the threads, rows two apart share no point, and a traced point's value
+  // depends on the point alone, so the image and the samples are the same on any number of
+  // threads. A barrier between the two kinds of row instead left a thread idle behind one row
+  // that refines a long edge (`samples 0 3` at 1920 x 1440: one row of 54,000 samples among
+  // rows of 500; the pass over the rows between kept two threads 82% busy).
   void sampleBand(int cy0, int cy1) {
     // Even rows still to finish beside each odd row.
     std::vector<std::atomic<uint8_t>> waitingFor(size_t(cy1 - cy0));

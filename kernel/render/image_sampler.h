@@ -13,8 +13,8 @@
 //
 // A sample's position and colour depend only on its lattice point, and a row of cells is
 // worked on only when neither row beside it is (band by band: the rows of even index, and
-// each of odd index once both its neighbours are done), so what a row traces does not depend
-// on when it runs: the image does not depend on the number of threads. Only a band of
+// each of odd index once its neighbours in the band are done), and of two neighbours the same
+// one always runs first: the image does not depend on the number of threads. Only a band of
 // lattice rows is held at a time, plus the filter's reach, so memory grows with the width,
 // not the image.
 //
