@@ -94,7 +94,6 @@ void CameraModel::primaryRay(float rasterX, float rasterY, Ray& r) const {
   r.tfar = s_.clipFar * scale;
 }
 
-
 bool CameraModel::inWindow(int px, int py) const {
   return px >= s_.windowXl && px < s_.windowXh && py >= s_.windowYl && py < s_.windowYh;
 }
