@@ -310,6 +310,49 @@ TEST(ImageSampler, RowsOfCellsFinishingInAnyOrderGiveTheSameImage) {
   }
 }
 
+// Streamed with the least lattice it can do with (blocks given back and reused all the way
+// down), or band by band, on one thread or four whose rows finish in any order: the same image,
+// depth and samples.
+TEST(ImageSampler, StreamingWithTheLeastRoomOrBandByBandGivesTheSameImage) {
+  struct Case {
+    int minLevel, maxLevel;
+    const char* filter;
+    bool depth;
+    int x0, y0, x1, y1;
+  };
+  const Case cases[] = {{0, 3, "box", false, 0, 0, kSize, kSize},     {1, 3, "box", true, 0, 0, kSize, kSize},
+                        {-1, 2, "box", false, 2, 3, 30, 31},          {-1, 2, "mitchell", false, 0, 0, kSize, kSize},
+                        {-2, 1, "gauss", true, 1, 0, kSize, 29},      {-3, 0, "box", false, 0, 0, kSize, kSize}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(::testing::Message() << "samples " << c.minLevel << " " << c.maxLevel << ", " << c.filter);
+    SamplingSettings s = settings(c.minLevel, c.maxLevel);
+    s.filter = PixelFilter::named(c.filter, nullptr);
+    std::fill_n(s.contrast, 4, 0.05f);
+    s.x0 = c.x0, s.y0 = c.y0, s.x1 = c.x1, s.y1 = c.y1;
+    auto image = [&](SamplingSettings with, SampleSource& source, int threads, std::vector<float>& depth) {
+      std::vector<float> pixels(size_t(kSize) * kSize * 4, -1.0f);
+      depth.assign(size_t(kSize) * kSize, -1.0f);
+      tbb::task_arena arena(threads);
+      arena.execute([&] { sampleImage(with, source, pixels.data(), c.depth ? depth.data() : nullptr, kSize, nullptr); });
+      return pixels;
+    };
+    FunctionSource plain(ringsAndEdge);
+    std::vector<float> expectedDepth, depth;
+    const std::vector<float> expected = image(s, plain, 2, expectedDepth);
+    SamplingSettings leastRoom = s, inBands = s;
+    leastRoom.latticeBytes = 1;
+    inBands.streamRows = false;
+    for (const SamplingSettings& with : {leastRoom, inBands})
+      for (int threads : {1, 4}) {
+        SCOPED_TRACE(::testing::Message() << (with.streamRows ? "least room" : "in bands") << ", " << threads << " threads");
+        UnevenSource uneven(ringsAndEdge);
+        EXPECT_EQ(image(with, uneven, threads, depth), expected);
+        EXPECT_EQ(depth, expectedDepth);
+        EXPECT_EQ(uneven.count.load(), plain.count.load());
+      }
+  }
+}
+
 // The window rendered in bands of `height` rows by sampleWindowRows, into the same layout
 // as render(): rgba, then the depth image (none when `depth` is null).
 std::vector<float> renderInBands(const SamplingSettings& s, SampleSource& source, int height, std::vector<float>* depth) {

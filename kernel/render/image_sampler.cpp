@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <mutex>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -10,19 +11,15 @@
 #include <tbb/parallel_for_each.h>
 #include <tbb/task_arena.h>
 
-#ifdef SANDRAY_VALGRIND_CLIENT_REQUESTS  // tests/CMakeLists.txt: the sampler's reads check
-#include <valgrind/memcheck.h>
-#endif
-
 #include "base/cache_line_allocator.h"
-#include "base/huge_page_allocator.h"
+#include "render/lattice_rows.h"
 #include "render/sample_pattern.h"
 
 namespace sandray::render {
 namespace {
 
 // A point's state: not yet known, traced, or interpolated by a cell of size 2^(s - kInterpolated).
-constexpr uint8_t kEmpty = 0, kTraced = 1, kInterpolated = 2;
+constexpr uint8_t kEmpty = LatticeRows::kEmptyState, kTraced = 1, kInterpolated = 2;
 
 // Values onto the end of `v` (push_back is cheaper than inserting a list at the end: measured).
 template <typename V, typename... T>
@@ -35,93 +32,6 @@ int log2Of(int power) {
   while ((1 << l) < power) ++l;
   return l;
 }
-
-// Huge pages whose floats are not zeroed when the lattice grows: every point is traced or
-// interpolated before anything reads it, and zeroing them first cost 8% of an adaptive render
-// (bench/scenes/aa.mi, `samples 1 3`: 0.133 s to 0.122 s, median of 7).
-template <class T>
-struct UninitializedHugePages : HugePageAllocator<T> {
-  UninitializedHugePages() = default;
-  template <class U>
-  UninitializedHugePages(const UninitializedHugePages<U>&) {}
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-};
-
-// Rows [base, base + rows) of the window's lattice.
-class LatticeRows {
- public:
-  // Storage kept for the thread's next lattice: a sandbox worker's thread samples band after
-  // band, and the fresh huge pages of a new lattice for each cost the kernel's zeroing of them
-  // (bench/scenes/aa.mi at 1536 x 1152, `samples 0 3` with nothing split: 71 bands of 36 MB).
-  // Up to kKeptBytes, so that a thread does not hold a large lattice for good.
-  enum class Storage { Own, ReusedOnThisThread };
-  static constexpr size_t kKeptBytes = size_t(256) << 20;
-
-  LatticeRows(int width, Storage storage) : width_(width), reuse_(storage == Storage::ReusedOnThisThread) {
-    if (!reuse_) return;
-    colors_.swap(spare().colors);
-    states_.swap(spare().states);
-    colors_.clear();
-    states_.clear();
-#ifdef SANDRAY_VALGRIND_CLIENT_REQUESTS
-    VALGRIND_MAKE_MEM_UNDEFINED(colors_.data(), colors_.capacity() * sizeof(float));
-#endif
-  }
-  ~LatticeRows() {
-    if (reuse_ && colors_.capacity() * sizeof(float) + states_.capacity() <= kKeptBytes) {
-      spare().colors.swap(colors_);
-      spare().states.swap(states_);
-    }
-  }
-  LatticeRows(const LatticeRows&) = delete;
-  LatticeRows& operator=(const LatticeRows&) = delete;
-
-  // An empty lattice starts at `row` instead of the window's first.
-  void startAt(int row) {
-    if (rows_ == 0) base_ = row;
-  }
-  float* color(int i, int j) { return &colors_[(size_t(j - base_) * width_ + i) * kSampleValues]; }
-  uint8_t& state(int i, int j) { return states_[size_t(j - base_) * width_ + i]; }
-  void extendTo(int lastRow) {
-    int rows = lastRow - base_ + 1;
-    if (rows <= rows_) return;
-    rows_ = rows;
-    // A sandbox worker's bands of `samples -2 0` at 1280 wide take 1.8 MB of lattice.
-    reserveAHugePage(colors_);
-    reserveAHugePage(states_);
-    colors_.resize(size_t(rows_) * width_ * kSampleValues);
-    states_.resize(size_t(rows_) * width_, kEmpty);
-  }
-  void dropBelow(int row) {
-    int drop = std::min(row - base_, rows_);
-    if (drop <= 0) return;
-    colors_.erase(colors_.begin(), colors_.begin() + ptrdiff_t(drop) * width_ * kSampleValues);
-    states_.erase(states_.begin(), states_.begin() + ptrdiff_t(drop) * width_);
-    base_ += drop;
-    rows_ -= drop;
-  }
-
- private:
-  using Colors = std::vector<float, UninitializedHugePages<float>>;  // written before read: not zeroed
-  using States = std::vector<uint8_t, HugePageAllocator<uint8_t>>;
-  struct Spare {
-    Colors colors;
-    States states;
-  };
-  static Spare& spare() {
-    thread_local Spare kept;
-    return kept;
-  }
-
-  int width_;
-  bool reuse_;
-  int base_ = 0, rows_ = 0;
-  Colors colors_;
-  States states_;
-};
 
 // Where the lattice's points and cells lie for a window's settings, and which lattice rows a
 // pixel row's filter reads.
@@ -170,6 +80,7 @@ class LatticeLayout {
     return std::min(std::max(pixelRow * side_ + firstTapY_ + int(tapsY_.size()), (pixelRow + 1) * side_) - 1, windowY_ - 1);
   }
   int firstRowFor(int pixelRow) const { return std::max(0, pixelRow * side_ + std::min(firstTapY_, 0)); }
+  size_t windowWidth() const { return size_t(std::max(0, settings_.x1 - settings_.x0)); }
 
   const SamplingSettings& settings_;
   int minLevel_ = 0, maxLevel_ = 0;
@@ -187,9 +98,12 @@ class AdaptiveSampler : private LatticeLayout {
   // Pixel rows a filtering task takes, at most: a wide filter's pass along the lattice rows
   // is done again for the rows two tasks share, and its sums are held for the task's rows.
   static constexpr int kFilterChunk = 16;
+  // The most lattice a band or stream holds where one row of cells or a filter's reach needs more
+  // than SamplingSettings::latticeBytes.
+  static constexpr size_t kMaxBandBytes = size_t(2) << 30;
 
   AdaptiveSampler(const SamplingSettings& s, SampleSource& source, LatticeRows::Storage storage)
-      : LatticeLayout(s), source_(source), lattice_(nx_, storage) {
+      : LatticeLayout(s), source_(source), lattice_(nx_, cell_, storage) {
     // filterRow keeps a pixel's own point where the taps' products sum to nothing; so must the
     // corners, or writing a depth image would change the colours (lanczos 1 1 at level 1,
     // whose taps fall on its zeros). The same sum as filterRow's, for a pixel inside the window.
@@ -207,23 +121,25 @@ class AdaptiveSampler : private LatticeLayout {
   uint64_t run(float* pixels, float* depth, int imageWidth, ProgressBar* progress) {
     if (windowX_ == 0 || windowY_ == 0) return 0;
     fromCorners_ = canFilterFromCorners(depth);
-    // A band is worked on at once. Each ends in a wait for the slowest thread, so it is tall:
-    // up to 512 lattice rows where the lattice takes no more than kBandBytes (bench/scenes/aa.mi,
-    // median of 7: 64 rows 0.146 s, 128 rows 0.139 s, 256 rows 0.137 s, 512 rows 0.134 s with
-    // `samples 1 3`; 0.057 s to 0.049 s with `samples 0 2`), at least 64 rows, and no more than
-    // an eighth of the window, whose progress is shown band by band. Memory stays a strip of
+    if (cell_ > 1 && settings_.streamRows && stream(pixels, depth, imageWidth, progress)) return samples_;
+    // Otherwise band by band (uniform sampling, whose rows share nothing, and rows of cells
+    // too tall to stream). A band is worked on at once. Each ends in a wait for the slowest
+    // thread, so it is tall: up to 512 lattice rows where the lattice takes no more than
+    // kBandBytes (bench/scenes/aa.mi, median of 7: 64 rows 0.146 s, 128 rows 0.139 s, 256
+    // rows 0.137 s, 512 rows 0.134 s with `samples 1 3`; 0.057 s to 0.049 s with `samples 0
+    // 2`), at least 64 rows, and no more than an eighth of the window, whose progress is shown
+    // band by band. Memory stays a strip of
     // the image. Even, so both halves of a band are the same size. 64 MB rather than 32: at
     // level 3 a lattice row of a 1920-wide image takes 322 KB, and bands of 13 pixel rows
     // waited more than they worked (`samples 0 3` at 1920 x 1440, medians of 5 alternating,
     // with the filter's finer tasks below: 1.212 s at 32 MB, 1.153 s at 64, 1.149 s at 128).
-    constexpr size_t kBandBytes = size_t(64) << 20;
+    const size_t kBandBytes = settings_.latticeBytes;
     const size_t rowBytes = size_t(nx_) * (kSampleValues * sizeof(float) + 1);
     const int rows = std::min(int(std::clamp<size_t>(kBandBytes / rowBytes, 64, 512)), std::max(64, (windowY_ + 7) / 8));
     int band = std::max(8, (rows + cell_ - 1) / cell_);
     // A band's lattice stays near kMaxBandBytes, but holds two rows of cells at least, which
     // can take more: `samples -6 4` at 1920 x 1080 took 5.9 GB without this, and at 4096 wide
     // takes 2.8 GB with it (docs/language.md).
-    constexpr size_t kMaxBandBytes = size_t(2) << 30;
     band = std::max(2, std::min(band, int(std::min<size_t>(kMaxBandBytes / (rowBytes * size_t(cell_)), 1 << 20))));
     band += band & 1;
     int pixelRows = settings_.y1 - settings_.y0, nextPixelRow = 0;
@@ -251,7 +167,8 @@ class AdaptiveSampler : private LatticeLayout {
       const int grain = wideFilter() ? kFilterChunk : 1;
       tbb::parallel_for(tbb::blocked_range<int>(nextPixelRow, readyRows, grain), [&](const tbb::blocked_range<int>& r) {
         const size_t first = size_t(settings_.y0 + r.begin()) * imageWidth + settings_.x0;
-        filterRows(r.begin(), r.end(), pixels + 4 * first, depth ? depth + first : nullptr, size_t(imageWidth));
+        const uint8_t* corners = fromCorners_ ? &readsCorners_[size_t(r.begin() - nextPixelRow) * windowWidth()] : nullptr;
+        filterRows(r.begin(), r.end(), pixels + 4 * first, depth ? depth + first : nullptr, size_t(imageWidth), corners);
         for (int p = r.begin(); progress && p < r.end(); ++p) progress->advance();
       }, tbb::simple_partitioner());
       nextPixelRow = readyRows;
@@ -290,6 +207,142 @@ class AdaptiveSampler : private LatticeLayout {
     });
   }
 
+  // Pixel rows [first, last) that are filled and filtered together, the cell rows [cyLo, cyHi)
+  // they wait for, and their first lattice row still read.
+  struct FilterUnit {
+    int first, last, cyLo, cyHi, firstRowRead;
+  };
+
+  // The whole window as one stream of tasks rather than band by band: a row of cells starts as
+  // soon as the rows it shares lattice rows with allow, and pixel rows are filled and filtered
+  // as soon as the cell rows they read are done, while the rows below are sampled. Each band
+  // instead ended in a wait for its slowest row and then for its filtering: two threads were
+  // 90% busy over the sampling of `samples 0 3` at 1920 x 1440 (56 bands), and one thread
+  // filled and filtered while the other waited.
+  //
+  // The rows of cells of even index start in order, each as soon as the lattice has room for
+  // its rows (and for those of a last row of odd index below it); each row of odd index as
+  // soon as both its neighbours are done: never beside a row at work, and of two neighbours the
+  // same one first, as in sampleBand, so the image is the same on any number of threads. Pixel
+  // rows are filtered in units (a row, the rows of one cell when cells are taller than a pixel,
+  // or kFilterChunk for a wide filter), each once the cell rows it reads are done. Filling a
+  // unit from its cells' corners writes their lower edge too, which the cell row below traces
+  // and a next unit fills: it also waits for that row, and for the unit above to be filled.
+  // Lattice blocks are given back as the units above them are filtered.
+  //
+  // Returns false, having done nothing, where the blocks that one unit needs at once would
+  // take more than kMaxBandBytes (cells of a thousand lattice rows, `samples -6 4`): run()
+  // then works band by band, which needs two rows of cells only.
+  bool stream(float* pixels, float* depth, int imageWidth, ProgressBar* progress) {
+    const int unitRows = wideFilter() ? kFilterChunk : phases();
+    const int pixelRows = settings_.y1 - settings_.y0;
+    const int units = (pixelRows + unitRows - 1) / unitRows;
+    std::vector<FilterUnit> plan(static_cast<size_t>(units));
+    // The last lattice row the even row cy holds: its lower edge, or the window's lower edge
+    // when the row below it is the last.
+    auto holdsThrough = [&](int cy) { return std::min(cellsY_, cy + 1 + (cy + 2 == cellsY_)) * cell_; };
+    int needBlocks = 1;
+    for (int u = 0; u < units; ++u) {
+      FilterUnit& unit = plan[size_t(u)];
+      unit.first = u * unitRows;
+      unit.last = std::min(pixelRows, unit.first + unitRows);
+      cellRowsFor(unit.first, unit.last, unit.cyLo, unit.cyHi);
+      if (fromCorners_ && unit.cyHi < cellsY_) ++unit.cyHi;
+      unit.firstRowRead = std::min(std::max(0, firstRowFor(unit.first) - (fromCorners_ ? cell_ : 0)), unit.cyLo * cell_);
+      // With the units above done, this one needs the blocks from its first row read through
+      // those of the last even row its cell rows wait for.
+      int lastEven = unit.cyHi - 1;
+      if (lastEven % 2 != 0) lastEven = lastEven + 1 < cellsY_ ? lastEven + 1 : lastEven - 1;
+      needBlocks = std::max(needBlocks, lattice_.blockOf(holdsThrough(std::max(0, lastEven))) -
+                                            lattice_.blockOf(unit.firstRowRead) + 1);
+    }
+    if (size_t(needBlocks) * lattice_.blockBytes() > kMaxBandBytes) return false;
+    // Room for 16 rows of cells a thread beyond what the first unit needs, within the budget:
+    // rows of cells differ in cost a hundredfold, and one slow row holds back the filtering
+    // and so the rows after it. More only touches more fresh pages, whose zeroing costs more
+    // than a reused page's (`samples 0 3` contrast 0.15 at 1920 x 1440, 2.6 MB a row of cells:
+    // 0.91 s with room for 4 a thread, 0.87 s for 16 (the 64 MB), 1.05 s with 256 MB).
+    const int blocksPerCellRow = std::max(1, cell_ / lattice_.blockRows());
+    const int ahead = needBlocks + 16 * blocksPerCellRow * tbb::this_task_arena::max_concurrency();
+    const int capacity = std::max(needBlocks, int(std::min<size_t>(ahead, settings_.latticeBytes / lattice_.blockBytes())));
+    lattice_.reserveBlocks(capacity + 1);
+
+    // What is left to wait for, changed under `lock`.
+    std::mutex lock;
+    std::vector<uint8_t> rowDone(size_t(cellsY_), 0), unitDone(size_t(units), 0);
+    std::vector<int> neighboursLeft(size_t(cellsY_), 0), rowsLeft(size_t(units), 0);
+    std::vector<int> unitsFrom(size_t(cellsY_), units), unitsTo(size_t(cellsY_), 0);  // units waiting for a row
+    std::vector<int> clearFrom(size_t(cellsY_), 0), clearTo(size_t(cellsY_), 0);     // blocks an even row clears
+    for (int cy = 1; cy < cellsY_; cy += 2) neighboursLeft[size_t(cy)] = 1 + (cy + 1 < cellsY_);
+    for (int u = 0; u < units; ++u) {
+      const FilterUnit& unit = plan[size_t(u)];
+      rowsLeft[size_t(u)] = unit.cyHi - unit.cyLo + (fromCorners_ && u > 0);
+      for (int cy = unit.cyLo; cy < unit.cyHi; ++cy)
+        unitsFrom[size_t(cy)] = std::min(unitsFrom[size_t(cy)], u), unitsTo[size_t(cy)] = u + 1;
+    }
+    int nextEven = 0, firstOpenRow = 0, firstOpenUnit = 0;
+    // Tasks: a row of cells cy as cy, a unit u as -(u + 1).
+    auto admit = [&](std::vector<int>& ready) {
+      for (; nextEven < cellsY_; nextEven += 2) {
+        const int last = lattice_.blockOf(holdsThrough(nextEven));
+        if (last - lattice_.firstBlock() + 1 > capacity) break;
+        clearFrom[size_t(nextEven)] = lattice_.endBlock();
+        lattice_.holdThrough(last);
+        clearTo[size_t(nextEven)] = lattice_.endBlock();
+        ready.push_back(nextEven);
+      }
+    };
+    std::vector<int> first;
+    admit(first);
+    for (int u = 0; u < units; ++u)
+      if (rowsLeft[size_t(u)] == 0) first.push_back(-(u + 1));
+
+    tbb::parallel_for_each(first.begin(), first.end(), [&](int task, tbb::feeder<int>& feeder) {
+      thread_local std::vector<int> ready;
+      ready.clear();
+      if (task >= 0) {
+        const int cy = task;
+        for (int b = clearFrom[size_t(cy)]; b < clearTo[size_t(cy)]; ++b) lattice_.clearBlock(b);
+        uint64_t taken = 0;
+        sampleRow(cy, taken);
+        samples_ += taken;
+        source_.batchDone();
+        std::lock_guard<std::mutex> hold(lock);
+        rowDone[size_t(cy)] = 1;
+        while (firstOpenRow < cellsY_ && rowDone[size_t(firstOpenRow)]) ++firstOpenRow;
+        for (int odd : {cy - 1, cy + 1})
+          if (cy % 2 == 0 && odd >= 0 && odd < cellsY_ && --neighboursLeft[size_t(odd)] == 0) ready.push_back(odd);
+        for (int u = unitsFrom[size_t(cy)]; u < unitsTo[size_t(cy)]; ++u)
+          if (--rowsLeft[size_t(u)] == 0) ready.push_back(-(u + 1));
+      } else {
+        const int u = -task - 1;
+        const FilterUnit& unit = plan[size_t(u)];
+        thread_local PerThreadVector<uint8_t> corners;
+        if (fromCorners_) {
+          corners.resize(size_t(unit.last - unit.first) * windowWidth());
+          fillWhereRead(unit.first, unit.last, corners.data());
+          std::lock_guard<std::mutex> hold(lock);
+          if (u + 1 < units && --rowsLeft[size_t(u + 1)] == 0) ready.push_back(-(u + 2));
+        }
+        for (int t : ready) feeder.add(t);
+        ready.clear();
+        const size_t at = size_t(settings_.y0 + unit.first) * imageWidth + settings_.x0;
+        filterRows(unit.first, unit.last, pixels + 4 * at, depth ? depth + at : nullptr, size_t(imageWidth),
+                   fromCorners_ ? corners.data() : nullptr);
+        for (int p = unit.first; progress && p < unit.last; ++p) progress->advance();
+        std::lock_guard<std::mutex> hold(lock);
+        unitDone[size_t(u)] = 1;
+        while (firstOpenUnit < units && unitDone[size_t(firstOpenUnit)]) ++firstOpenUnit;
+        if (firstOpenUnit < units) {
+          lattice_.dropBelow(std::min(plan[size_t(firstOpenUnit)].firstRowRead, firstOpenRow * cell_));
+          admit(ready);
+        }
+      }
+      for (int t : ready) feeder.add(t);
+    });
+    return true;
+  }
+
   // Pixel rows [first, last) of the window, on this thread alone: the cell rows they depend on, sampled.
   uint64_t runRows(int first, int last, float* rgba, float* depth) {
     int cyLo, cyHi;
@@ -306,8 +359,8 @@ class AdaptiveSampler : private LatticeLayout {
         sampleRow(cy, taken);
       source_.batchDone();
     }
-    if (fromCorners_) startCornerRows(first, last), fillWhereRead(first, last);
-    filterRows(first, last, rgba, depth, size_t(settings_.x1 - settings_.x0));
+    if (fromCorners_) readsCorners_.resize(size_t(last - first) * windowWidth()), fillWhereRead(first, last, readsCorners_.data());
+    filterRows(first, last, rgba, depth, windowWidth(), fromCorners_ ? readsCorners_.data() : nullptr);
     return taken;
   }
 
@@ -570,14 +623,14 @@ class AdaptiveSampler : private LatticeLayout {
 
   // The `min` cells refineRow left unfilled that hold the points of pixels in rows [first,
   // last) that read them. A cell shared by several such pixels is filled once: fill() skips
-  // what it wrote before. Which pixels read only corners is kept for filterRow (rows from
-  // cornerRowsFirst_ on, set by the caller).
-  void fillWhereRead(int first, int last) {
-    const int width = settings_.x1 - settings_.x0;
+  // what it wrote before. Which pixels read only corners goes to `readsCorners` for
+  // filterRow, a byte a pixel of the rows.
+  void fillWhereRead(int first, int last, uint8_t* readsCorners) {
+    const int width = windowWidth();
     for (int p = first; p < last; ++p)
       for (int px = 0; px < width; ++px) {
         const bool corners = readsOnlyCorners(px, p);
-        readsCorners_[size_t(p - cornerRowsFirst_) * width + px] = corners;
+        readsCorners[size_t(p - first) * width + px] = corners;
         if (corners) continue;
         for (int j = firstCorner(p); j < (p + 1) * side_; j += cell_)
           for (int i = firstCorner(px); i < (px + 1) * side_; i += cell_)
@@ -591,20 +644,15 @@ class AdaptiveSampler : private LatticeLayout {
   // several cell rows).
   void fillWhereReadInParallel(int first, int last) {
     if (first >= last) return;
-    startCornerRows(first, last);
+    readsCorners_.resize(size_t(last - first) * windowWidth());
     const int rowsPerGroup = phases();
     const int g0 = first / rowsPerGroup, g1 = (last - 1) / rowsPerGroup + 1;
     for (int parity = 0; parity < 2; ++parity)
       tbb::parallel_for(0, (g1 - g0 - parity + 1) / 2, [&](int r) {
         const int g = g0 + parity + 2 * r;
-        fillWhereRead(std::max(first, g * rowsPerGroup), std::min(last, (g + 1) * rowsPerGroup));
+        const int from = std::max(first, g * rowsPerGroup);
+        fillWhereRead(from, std::min(last, (g + 1) * rowsPerGroup), &readsCorners_[size_t(from - first) * windowWidth()]);
       });
-  }
-
-  // Pixel rows [first, last) are the next whose readsOnlyCorners fillWhereRead keeps.
-  void startCornerRows(int first, int last) {
-    cornerRowsFirst_ = first;
-    readsCorners_.resize(size_t(last - first) * size_t(settings_.x1 - settings_.x0));
   }
 
   // Points inside an unsplit cell are interpolated from its corners; a point on an edge
@@ -658,12 +706,13 @@ class AdaptiveSampler : private LatticeLayout {
   bool wideFilter() const { return int(tapsY_.size()) > side_ || int(tapsX_.size()) > side_; }
 
   // Pixel rows [first, last) into `rgba` (4 floats a pixel of the window's rows, rows
-  // `stride` pixels apart) and `depth` (1), if not null. A filter wider than a pixel is
+  // `stride` pixels apart) and `depth` (1), if not null; `readsCorners` (fillWhereRead's, for
+  // these rows) when pixels are filtered from their corners. A filter wider than a pixel is
   // applied in two passes, along the lattice rows and then down the columns: its taps cost
   // their width plus their height a pixel instead of the product (mitchell 4 x 4 at level 2:
   // 80 instead of 256). Each lattice row's pass depends on that row alone, so the image does
   // not depend on how the rows are cut into chunks or bands.
-  void filterRows(int first, int last, float* rgba, float* depth, size_t stride) {
+  void filterRows(int first, int last, float* rgba, float* depth, size_t stride, const uint8_t* readsCorners) {
     const bool wide = wideFilter();
     for (int p = first; p < last; p += wide ? kFilterChunk : last - first) {
       const int end = wide ? std::min(last, p + kFilterChunk) : last;
@@ -672,7 +721,9 @@ class AdaptiveSampler : private LatticeLayout {
       if (wide)
         filterInTwoPasses(p, end, out, z, stride);
       else
-        for (int q = p; q < end; ++q) filterRow(q, out + 4 * stride * (q - p), z ? z + stride * (q - p) : nullptr);
+        for (int q = p; q < end; ++q)
+          filterRow(q, out + 4 * stride * (q - p), z ? z + stride * (q - p) : nullptr,
+                    readsCorners ? readsCorners + size_t(q - first) * windowWidth() : nullptr);
     }
   }
 
@@ -724,12 +775,13 @@ class AdaptiveSampler : private LatticeLayout {
     }
   }
 
-  // Pixel row p into `rgba` (4 floats a pixel of the window's row) and `depth` (1), if not null.
-  void filterRow(int p, float* rgba, float* depth) {
-    int width = settings_.x1 - settings_.x0;
+  // Pixel row p into `rgba` (4 floats a pixel of the window's row) and `depth` (1), if not
+  // null; from their corners the pixels `readsCorners` (the row's, or null) marks.
+  void filterRow(int p, float* rgba, float* depth, const uint8_t* readsCorners) {
+    int width = windowWidth();
     const int taps = int(tapsX_.size());
     for (int px = 0; px < width; ++px) {
-      if (fromCorners_ && readsCorners_[size_t(p - cornerRowsFirst_) * width + px]) {
+      if (readsCorners && readsCorners[px]) {
         filterFromCorners(px, p, rgba + 4 * size_t(px));
         continue;
       }
@@ -785,8 +837,7 @@ class AdaptiveSampler : private LatticeLayout {
   std::atomic<uint64_t> samples_{0};
   std::vector<std::vector<double>> cornerWeightsX_, cornerWeightsY_;  // see cornerWeights
   bool fromCorners_ = false;                           // see canFilterFromCorners
-  std::vector<uint8_t> readsCorners_;                  // see fillWhereRead
-  int cornerRowsFirst_ = 0;
+  std::vector<uint8_t> readsCorners_;                  // see fillWhereRead, for the rows being filtered
 };
 
 }  // namespace

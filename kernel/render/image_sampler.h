@@ -12,11 +12,12 @@
 // weighs their corners instead, which is the same sum without the points).
 //
 // A sample's position and colour depend only on its lattice point, and a row of cells is
-// worked on only when neither row beside it is (band by band: the rows of even index, and
-// each of odd index once its neighbours in the band are done), and of two neighbours the same
-// one always runs first: the image does not depend on the number of threads. Only a band of
-// lattice rows is held at a time, plus the filter's reach, so memory grows with the width,
-// not the image.
+// worked on only when neither row beside it is (the rows of even index as the lattice has room
+// for them, and each of odd index once both its neighbours are done), and of two neighbours
+// the same one always runs first: the image does not depend on the number of threads. Pixel
+// rows are filtered as soon as the rows of cells they read are done. Only a strip of lattice
+// rows is held at a time, about SamplingSettings::latticeBytes, so memory grows with the
+// width, not the image.
 //
 // Each sample also carries a depth (0: nothing hit). A pixel's depth is the nearest of
 // its own lattice points, unfiltered, as mental ray's depth buffer keeps the frontmost object.
@@ -24,6 +25,7 @@
 // where only some corners hit, the hitting corners' alone: never a blend with a miss.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "render/pixel_filter.h"
@@ -37,6 +39,14 @@ struct SamplingSettings {
   float jitter = 0;                        // 0..1 of the finest sample spacing
   PixelFilter filter;
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;      // the window: pixels [x0, x1) x [y0, y1)
+  // About the most lattice held at once (more where the filter's reach or one row of cells
+  // needs more): 64 MB, which kept two threads busy at 1920 wide (docs/benchmarks.md).
+  size_t latticeBytes = size_t(64) << 20;
+  // Adaptive sampling works on the whole window at once, its rows of cells and pixel rows
+  // started as the rows they share allow; false, band by band, each band's rows sampled, then
+  // filtered (what it does anyway where rows of cells are too tall to hold several: `samples
+  // -6 4`). The image is the same either way (tests compare them).
+  bool streamRows = true;
 };
 
 // A sample: r g b a, then the depth along the camera's view axis (0 where nothing is hit).
