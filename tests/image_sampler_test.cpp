@@ -311,8 +311,8 @@ TEST(ImageSampler, RowsOfCellsFinishingInAnyOrderGiveTheSameImage) {
 }
 
 // Streamed with the least lattice it can do with (blocks given back and reused all the way
-// down), or band by band, on one thread or four whose rows finish in any order: the same image,
-// depth and samples.
+// down, and split cells' neighbours searched for instead of indexed), or band by band, on one
+// thread or four whose rows finish in any order: the same image, depth and samples.
 TEST(ImageSampler, StreamingWithTheLeastRoomOrBandByBandGivesTheSameImage) {
   struct Case {
     int minLevel, maxLevel;

@@ -468,6 +468,11 @@ class AdaptiveSampler : private LatticeLayout {
     thread_local PerThreadVector<uint8_t> split;
     thread_local PerThreadVector<int> batch;
     thread_local PerThreadVector<size_t> fresh, next;  // cells split in the last round
+    // A level's cells by their place among the row of `min` cells' cells of that size, row by
+    // row: where each is in `cells`. Never cleared: an entry counts only where it names the cell
+    // looked for, so old entries are harmless. Binary searches of `cells` for the cells above and
+    // below a split one took a fifth of refineRow's time (`samples 0 3` at 1920 x 1440).
+    thread_local PerThreadVector<uint32_t> cellAt;
     cells.clear();
     for (int cx = 0; cx < cellsX_; ++cx) cells.push_back(key(cx * cell_, j0));
     for (int s = cell_; !cells.empty(); s /= 2) {
@@ -483,6 +488,26 @@ class AdaptiveSampler : private LatticeLayout {
         const int i0 = keyI(cells[k]), c0 = keyJ(cells[k]);
         if (differs(i0, c0, s)) split[k] = 1, ++splits, splitPoints(i0, c0, s, batch), fresh.push_back(k);
       }
+      // Cells above and below are looked up in cellAt where the level's grid takes no more than
+      // a 16th of the lattice's budget (4 MB a thread; cells of a thousand lattice rows, `samples
+      // -6 4`, would take more), else searched for.
+      const int levelShift = log2Of(s), levelRows = cell_ >> levelShift, levelColumns = (cellsX_ * cell_) >> levelShift;
+      const size_t gridCells = size_t(levelRows) * size_t(levelColumns);
+      const bool indexed = levelRows > 1 && !batch.empty() && gridCells * sizeof(uint32_t) <= settings_.latticeBytes / 16;
+      if (indexed) {
+        if (cellAt.size() < gridCells) cellAt.resize(gridCells);
+        for (size_t k = 0; k < cells.size(); ++k)
+          cellAt[size_t((keyJ(cells[k]) - j0) >> levelShift) * size_t(levelColumns) + size_t(keyI(cells[k]) >> levelShift)] = uint32_t(k);
+      }
+      auto find = [&](int64_t there, size_t& at) {
+        if (indexed) {
+          at = cellAt[size_t((keyJ(there) - j0) >> levelShift) * size_t(levelColumns) + size_t(keyI(there) >> levelShift)];
+          return at < cells.size() && cells[at] == there;
+        }
+        auto found = std::lower_bound(cells.begin(), cells.end(), there);
+        at = size_t(found - cells.begin());
+        return found != cells.end() && *found == there;
+      };
       while (!batch.empty()) {
         trace(batch.data(), batch.size() / 2, taken);
         batch.clear();
@@ -496,9 +521,8 @@ class AdaptiveSampler : private LatticeLayout {
           const int row = keyJ(cells[k]);
           for (int dj : {-s, s}) {
             if (row + dj < j0 || row + dj >= j0 + cell_) continue;
-            const int64_t there = cells[k] + key(0, dj);
-            auto at = std::lower_bound(cells.begin(), cells.end(), there);
-            if (at != cells.end() && *at == there) around[count++] = size_t(at - cells.begin());
+            size_t at;
+            if (find(cells[k] + key(0, dj), at)) around[count++] = at;
           }
           for (size_t a = 0; a < count; ++a) {
             const size_t m = around[a];

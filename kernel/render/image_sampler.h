@@ -39,8 +39,9 @@ struct SamplingSettings {
   float jitter = 0;                        // 0..1 of the finest sample spacing
   PixelFilter filter;
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;      // the window: pixels [x0, x1) x [y0, y1)
-  // About the most lattice held at once (more where the filter's reach or one row of cells
-  // needs more): 64 MB, which kept two threads busy at 1920 wide (docs/benchmarks.md).
+  // About the most lattice held at once (more where the filter's reach or a few rows of cells
+  // need more), and a 16th of it a thread for finding split cells' neighbours: 64 MB, which
+  // kept two threads busy at 1920 wide (docs/benchmarks.md).
   size_t latticeBytes = size_t(64) << 20;
   // Adaptive sampling works on the whole window at once, its rows of cells and pixel rows
   // started as the rows they share allow; false, band by band, each band's rows sampled, then
