@@ -93,6 +93,10 @@ class LatticeLayout {
   int firstTapX_ = 0, firstTapY_ = 0;
 };
 
+// kPointValues: the values the lattice keeps a point, r g b a and, only where a depth image is
+// written, the depth (a 5th less lattice without it: fewer pages to fault in and fewer cache
+// lines to read).
+template <int kPointValues>
 class AdaptiveSampler : private LatticeLayout {
  public:
   // Pixel rows a filtering task takes, at most: a wide filter's pass along the lattice rows
@@ -103,7 +107,7 @@ class AdaptiveSampler : private LatticeLayout {
   static constexpr size_t kMaxBandBytes = size_t(2) << 30;
 
   AdaptiveSampler(const SamplingSettings& s, SampleSource& source, LatticeRows::Storage storage)
-      : LatticeLayout(s), source_(source), lattice_(nx_, cell_, storage) {
+      : LatticeLayout(s), source_(source), lattice_(nx_, cell_, kPointValues, storage) {
     // filterRow keeps a pixel's own point where the taps' products sum to nothing; so must the
     // corners, or writing a depth image would change the colours (lanczos 1 1 at level 1,
     // whose taps fall on its zeros). The same sum as filterRow's, for a pixel inside the window.
@@ -134,7 +138,7 @@ class AdaptiveSampler : private LatticeLayout {
     // waited more than they worked (`samples 0 3` at 1920 x 1440, medians of 5 alternating,
     // with the filter's finer tasks below: 1.212 s at 32 MB, 1.153 s at 64, 1.149 s at 128).
     const size_t kBandBytes = settings_.latticeBytes;
-    const size_t rowBytes = size_t(nx_) * (kSampleValues * sizeof(float) + 1);
+    const size_t rowBytes = size_t(nx_) * (kPointValues * sizeof(float) + 1);
     const int rows = std::min(int(std::clamp<size_t>(kBandBytes / rowBytes, 64, 512)), std::max(64, (windowY_ + 7) / 8));
     int band = std::max(8, (rows + cell_ - 1) / cell_);
     // A band's lattice stays near kMaxBandBytes, but holds two rows of cells at least, which
@@ -410,9 +414,9 @@ class AdaptiveSampler : private LatticeLayout {
     for (int k = 0; k < count; ++k) {
       float* c = lattice_.color(todo[2 * k], todo[2 * k + 1]);
       if (answered[k])
-        std::copy_n(&values[size_t(k) * kSampleValues], kSampleValues, c);
+        std::copy_n(&values[size_t(k) * kSampleValues], kPointValues, c);
       else
-        std::fill_n(c, kSampleValues, 0.0f);
+        std::fill_n(c, kPointValues, 0.0f);
     }
     taken += uint64_t(count);
   }
@@ -684,18 +688,18 @@ class AdaptiveSampler : private LatticeLayout {
   void fill(int i0, int j0, int s) {
     if (s == 1) return;
     const uint8_t mark = static_cast<uint8_t>(kInterpolated + log2Of(s));
-    float c00[kSampleValues], c10[kSampleValues], c01[kSampleValues], c11[kSampleValues];
-    std::copy_n(lattice_.color(i0, j0), kSampleValues, c00);
-    std::copy_n(lattice_.color(i0 + s, j0), kSampleValues, c10);
-    std::copy_n(lattice_.color(i0, j0 + s), kSampleValues, c01);
-    std::copy_n(lattice_.color(i0 + s, j0 + s), kSampleValues, c11);
+    float c00[kSampleValues] = {}, c10[kSampleValues] = {}, c01[kSampleValues] = {}, c11[kSampleValues] = {};
+    std::copy_n(lattice_.color(i0, j0), kPointValues, c00);
+    std::copy_n(lattice_.color(i0 + s, j0), kPointValues, c10);
+    std::copy_n(lattice_.color(i0, j0 + s), kPointValues, c01);
+    std::copy_n(lattice_.color(i0 + s, j0 + s), kPointValues, c11);
     const float step = 1.0f / float(s);  // exact: s is a power of two
     // A depth of 0 is a miss, not a distance: where some corners hit and some miss, a point's
     // depth is the bilinear mean of the hitting corners' alone (the interpolated depth over
     // the interpolated share of hits), never a depth between an object and nothing.
     constexpr int kDepth = kSampleValues - 1;
     const int hits = (c00[kDepth] > 0) + (c10[kDepth] > 0) + (c01[kDepth] > 0) + (c11[kDepth] > 0);
-    const bool silhouette = hits > 0 && hits < 4;
+    const bool silhouette = kPointValues > kDepth && hits > 0 && hits < 4;
     // Bilinear, as a lerp along each row between the cell's edges: a quarter of the arithmetic of
     // four weights a point (`samples 1 3` at 1536 x 1152: 1.170 s to 1.131 s, nothing split
     // 0.736 s to 0.684 s, medians of 5 alternating).
@@ -713,10 +717,10 @@ class AdaptiveSampler : private LatticeLayout {
       }
       uint8_t* states = &lattice_.state(i0, j);
       float* c = lattice_.color(i0, j);
-      for (int i = 0; i <= s; ++i, c += kSampleValues) {
+      for (int i = 0; i <= s; ++i, c += kPointValues) {
         if (states[i] == kTraced || (states[i] != kEmpty && states[i] <= mark)) continue;
         const float t = float(i) * step;
-        for (int k = 0; k < kSampleValues; ++k) c[k] = left[k] + t * slope[k];
+        for (int k = 0; k < kPointValues; ++k) c[k] = left[k] + t * slope[k];
         if (silhouette) {
           const float hitShare = hitLeft + t * hitSlope;
           c[kDepth] = hitShare > 0 ? c[kDepth] / hitShare : 0.0f;
@@ -770,7 +774,7 @@ class AdaptiveSampler : private LatticeLayout {
       for (int j = jLo; j < jHi; ++j) {
         double sum[4] = {0, 0, 0, 0};
         const float* row = lattice_.color(i0 + txLo, j);
-        for (int tx = txLo; tx < txHi; ++tx, row += kSampleValues) {
+        for (int tx = txLo; tx < txHi; ++tx, row += kPointValues) {
           const double wx = tapsX_[size_t(tx)];
           for (int k = 0; k < 4; ++k) sum[k] += wx * row[k];
         }
@@ -817,7 +821,7 @@ class AdaptiveSampler : private LatticeLayout {
         int j = p * side_ + firstTapY_ + int(ty);
         if (j < 0 || j >= windowY_ || tapsY_[ty] == 0) continue;
         const float* row = lattice_.color(i0 + txLo, j);
-        for (int tx = txLo; tx < txHi; ++tx, row += kSampleValues) {
+        for (int tx = txLo; tx < txHi; ++tx, row += kPointValues) {
           float w = tapsY_[ty] * tapsX_[size_t(tx)];
           if (w == 0) continue;
           for (int k = 0; k < 4; ++k) sum[k] += double(w) * row[k];
@@ -837,7 +841,7 @@ class AdaptiveSampler : private LatticeLayout {
     double sum[4] = {0, 0, 0, 0};
     for (size_t l = 0; l < wy.size(); ++l) {
       const float* c = lattice_.color(firstCorner(px), firstCorner(p) + int(l) * cell_);
-      for (size_t k = 0; k < wx.size(); ++k, c += kSampleValues * cell_) {
+      for (size_t k = 0; k < wx.size(); ++k, c += kPointValues * cell_) {
         const double w = wy[l] * wx[k];
         for (int q = 0; q < 4; ++q) sum[q] += w * c[q];
       }
@@ -845,12 +849,14 @@ class AdaptiveSampler : private LatticeLayout {
     for (int q = 0; q < 4; ++q) rgba[q] = static_cast<float>(sum[q]);
   }
 
-  // The nearest depth among the pixel's own lattice points; 0 when none of them hit anything.
+  // The nearest depth among the pixel's own lattice points; 0 when none of them hit anything
+  // (or the lattice keeps no depth: no depth image is written then).
   float nearestDepth(int px, int p) {
     float nearest = 0;
+    if constexpr (kPointValues <= kSampleValues - 1) return nearest;
     for (int j = p * side_; j < std::min((p + 1) * side_, windowY_); ++j)
       for (int i = px * side_; i < std::min((px + 1) * side_, windowX_); ++i) {
-        float z = lattice_.color(i, j)[4];
+        float z = lattice_.color(i, j)[kSampleValues - 1];
         if (z > 0 && (nearest == 0 || z < nearest)) nearest = z;
       }
     return nearest;
@@ -872,15 +878,16 @@ void SampleSource::sampleMany(int count, const float* xy, float* values, uint8_t
 
 uint64_t sampleImage(const SamplingSettings& settings, SampleSource& source, float* pixels, float* depth,
                      int imageWidth, ProgressBar* progress) {
-  AdaptiveSampler sampler(settings, source, LatticeRows::Storage::Own);
-  return sampler.run(pixels, depth, imageWidth, progress);
+  if (depth) return AdaptiveSampler<kSampleValues>(settings, source, LatticeRows::Storage::Own).run(pixels, depth, imageWidth, progress);
+  return AdaptiveSampler<4>(settings, source, LatticeRows::Storage::Own).run(pixels, depth, imageWidth, progress);
 }
 
 uint64_t sampleWindowRows(const SamplingSettings& settings, SampleSource& source, int first, int last, float* rgba,
                           float* depth) {
   // A worker's thread renders band after band: each band's lattice reuses the last one's pages.
-  AdaptiveSampler sampler(settings, source, LatticeRows::Storage::ReusedOnThisThread);
-  return sampler.runRows(first, last, rgba, depth);
+  constexpr auto kReused = LatticeRows::Storage::ReusedOnThisThread;
+  if (depth) return AdaptiveSampler<kSampleValues>(settings, source, kReused).runRows(first, last, rgba, depth);
+  return AdaptiveSampler<4>(settings, source, kReused).runRows(first, last, rgba, depth);
 }
 
 int sampleRowsOfBand(const SamplingSettings& settings, int first, int last) {

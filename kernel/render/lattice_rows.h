@@ -1,5 +1,6 @@
 // The image sampler's lattice rows: for each point of a window's lattice, its sample values
-// (kSampleValues floats) and a state byte, held for a strip of rows at a time.
+// (r g b a, and the depth where the sampler keeps it) and a state byte, held for a strip of
+// rows at a time.
 //
 // Rows are held in blocks of a power of two rows, taken from a pool of huge pages and given
 // back to it, so that adding rows below and dropping rows above moves nothing already held:
@@ -39,14 +40,14 @@ class LatticeRows {
   // A block holds as many rows as fit in this, at least one, and no more than `maxBlockRows`.
   static constexpr size_t kBlockBytes = size_t(4) << 20;
 
-  // Rows of `width` points. `maxBlockRows` is a power of two: the rows that one task samples
-  // together, so that blocks start where tasks' rows do.
-  LatticeRows(int width, int maxBlockRows, Storage storage)
-      : width_(width), reuse_(storage == Storage::ReusedOnThisThread) {
-    const size_t rowBytes = size_t(width) * (kSampleValues * sizeof(float) + 1);
+  // Rows of `width` points of `values` floats. `maxBlockRows` is a power of two: the rows that
+  // one task samples together, so that blocks start where tasks' rows do.
+  LatticeRows(int width, int maxBlockRows, int values, Storage storage)
+      : width_(width), values_(size_t(values)), reuse_(storage == Storage::ReusedOnThisThread) {
+    const size_t rowBytes = size_t(width) * (values_ * sizeof(float) + 1);
     while ((2 << shift_) <= maxBlockRows && rowBytes * (size_t(2) << shift_) <= kBlockBytes) ++shift_;
     blockRows_ = 1 << shift_;
-    colorBytes_ = rounded(size_t(blockRows_) * size_t(width) * kSampleValues * sizeof(float));
+    colorBytes_ = rounded(size_t(blockRows_) * size_t(width) * values_ * sizeof(float));
     blockBytes_ = colorBytes_ + rounded(size_t(blockRows_) * size_t(width));
     if (reuse_) pool_.swap(spare());
     carvePool();
@@ -66,7 +67,7 @@ class LatticeRows {
   int endBlock() const { return endBlock_; }
 
   float* color(int i, int j) {
-    return slot(j).colors + (size_t(j & (blockRows_ - 1)) * width_ + size_t(i)) * kSampleValues;
+    return slot(j).colors + (size_t(j & (blockRows_ - 1)) * width_ + size_t(i)) * values_;
   }
   uint8_t& state(int i, int j) { return slot(j).states[size_t(j & (blockRows_ - 1)) * width_ + size_t(i)]; }
 
@@ -94,7 +95,7 @@ class LatticeRows {
     Block& b = slots_[size_t(block) & slotMask_];
     std::memset(b.states, kEmptyState, size_t(blockRows_) * width_);
 #ifdef SANDRAY_VALGRIND_CLIENT_REQUESTS
-    VALGRIND_MAKE_MEM_UNDEFINED(b.colors, size_t(blockRows_) * width_ * kSampleValues * sizeof(float));
+    VALGRIND_MAKE_MEM_UNDEFINED(b.colors, size_t(blockRows_) * width_ * values_ * sizeof(float));
 #endif
   }
   // Gives back the blocks that hold only rows before `row`.
@@ -185,7 +186,7 @@ class LatticeRows {
   }
   Block& slot(int j) { return slots_[size_t(j >> shift_) & slotMask_]; }
 
-  size_t width_;
+  size_t width_, values_;
   bool reuse_;
   int shift_ = 0, blockRows_ = 1;
   size_t colorBytes_ = 0, blockBytes_ = 0;
