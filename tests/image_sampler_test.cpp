@@ -342,6 +342,15 @@ TEST(ImageSampler, StreamingWithTheLeastRoomOrBandByBandGivesTheSameImage) {
     SamplingSettings leastRoom = s, inBands = s;
     leastRoom.latticeBytes = 1;
     inBands.streamRows = false;
+    if (c.depth) {
+      // Without a depth image the lattice keeps no depth: the colours stay (within rounding
+      // where a narrow filter then weighs unsplit cells' corners instead of their points).
+      FunctionSource noDepth(ringsAndEdge);
+      std::vector<float> colours(size_t(kSize) * kSize * 4, -1.0f);
+      tbb::task_arena arena(2);
+      arena.execute([&] { sampleImage(s, noDepth, colours.data(), nullptr, kSize, nullptr); });
+      for (size_t i = 0; i < colours.size(); ++i) ASSERT_NEAR(colours[i], expected[i], 1e-6) << "float " << i;
+    }
     for (const SamplingSettings& with : {leastRoom, inBands})
       for (int threads : {1, 4}) {
         SCOPED_TRACE(::testing::Message() << (with.streamRows ? "least room" : "in bands") << ", " << threads << " threads");
