@@ -838,10 +838,22 @@ class AdaptiveSampler : private LatticeLayout {
   void filterFromCorners(int px, int p, float* rgba) {
     const std::vector<double>& wx = cornerWeightsX_[size_t(px & (phases() - 1))];  // phases(): a power of two
     const std::vector<double>& wy = cornerWeightsY_[size_t(p & (phases() - 1))];
+    // The usual counts of corners a side with their loops unrolled, the same sums in the same
+    // order: 2 for cells of a pixel (`samples 0 3` at 1920 x 1440: 0.827 s to 0.815 s, and 0.830 s
+    // to 0.807 s written out by hand, medians of 7 alternating), 3 for cells of half a pixel.
+    if (wx.size() == 2 && wy.size() == 2) return sumCorners<2>(wx.data(), wy.data(), 2, 2, px, p, rgba);
+    if (wx.size() == 3 && wy.size() == 3) return sumCorners<3>(wx.data(), wy.data(), 3, 3, px, p, rgba);
+    sumCorners<0>(wx.data(), wy.data(), int(wx.size()), int(wy.size()), px, p, rgba);
+  }
+  // The corners' weighed sum for filterFromCorners: `columns` x `rows` corners, or kCorners x
+  // kCorners when that is not 0.
+  template <int kCorners>
+  void sumCorners(const double* wx, const double* wy, int columns, int rows, int px, int p, float* rgba) {
+    if constexpr (kCorners > 0) columns = rows = kCorners;
     double sum[4] = {0, 0, 0, 0};
-    for (size_t l = 0; l < wy.size(); ++l) {
-      const float* c = lattice_.color(firstCorner(px), firstCorner(p) + int(l) * cell_);
-      for (size_t k = 0; k < wx.size(); ++k, c += kPointValues * cell_) {
+    for (int l = 0; l < rows; ++l) {
+      const float* c = lattice_.color(firstCorner(px), firstCorner(p) + l * cell_);
+      for (int k = 0; k < columns; ++k, c += kPointValues * cell_) {
         const double w = wy[l] * wx[k];
         for (int q = 0; q < 4; ++q) sum[q] += w * c[q];
       }
