@@ -321,7 +321,7 @@ TEST(ImageSampler, StreamingWithTheLeastRoomOrBandByBandGivesTheSameImage) {
     int x0, y0, x1, y1;
   };
   const Case cases[] = {{0, 3, "box", false, 0, 0, kSize, kSize},     {1, 3, "box", true, 0, 0, kSize, kSize},
-                        {-1, 2, "box", false, 2, 3, 30, 31},          {-1, 2, "mitchell", false, 0, 0, kSize, kSize},
+                        {-1, 2, "box", false, 2, 3, 30, 30},          {-1, 2, "mitchell", false, 0, 0, kSize, kSize},
                         {-2, 1, "gauss", true, 1, 0, kSize, 29},      {-3, 0, "box", false, 0, 0, kSize, kSize}};
   for (const Case& c : cases) {
     SCOPED_TRACE(::testing::Message() << "samples " << c.minLevel << " " << c.maxLevel << ", " << c.filter);

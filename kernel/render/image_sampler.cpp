@@ -107,7 +107,7 @@ class AdaptiveSampler : private LatticeLayout {
   static constexpr size_t kMaxBandBytes = size_t(2) << 30;
 
   AdaptiveSampler(const SamplingSettings& s, SampleSource& source, LatticeRows::Storage storage)
-      : LatticeLayout(s), source_(source), lattice_(nx_, cell_, kPointValues, storage) {
+      : LatticeLayout(s), source_(source), lattice_(nx_, cell_, kPointValues, s.latticeBytes / 16, storage) {
     // filterRow keeps a pixel's own point where the taps' products sum to nothing; so must the
     // corners, or writing a depth image would change the colours (lanczos 1 1 at level 1,
     // whose taps fall on its zeros). The same sum as filterRow's, for a pixel inside the window.
@@ -226,8 +226,9 @@ class AdaptiveSampler : private LatticeLayout {
   //
   // The rows of cells of even index start in order, each as soon as the lattice has room for
   // its rows (and for those of a last row of odd index below it); each row of odd index as
-  // soon as both its neighbours are done: never beside a row at work, and of two neighbours the
-  // same one first, as in sampleBand, so the image is the same on any number of threads. Pixel
+  // soon as both its neighbours are done: never beside a row at work. What a row traces and
+  // splits does not depend on which neighbour ran first (refineRow), so the image is the same
+  // on any number of threads, and the same as band by band. Pixel
   // rows are filtered in units (a row, the rows of one cell when cells are taller than a pixel,
   // or kFilterChunk for a wide filter), each once the cell rows it reads are done. Filling a
   // unit from its cells' corners writes their lower edge too, which the cell row below traces
@@ -261,7 +262,7 @@ class AdaptiveSampler : private LatticeLayout {
                                             lattice_.blockOf(unit.firstRowRead) + 1);
     }
     if (size_t(needBlocks) * lattice_.blockBytes() > kMaxBandBytes) return false;
-    // Room for 16 rows of cells a thread beyond what the first unit needs, within the budget:
+    // Room for 16 rows of cells a thread beyond the most any unit needs, within the budget:
     // rows of cells differ in cost a hundredfold, and one slow row holds back the filtering
     // and so the rows after it. More only touches more fresh pages, whose zeroing costs more
     // than a reused page's (`samples 0 3` contrast 0.15 at 1920 x 1440, 2.6 MB a row of cells:
@@ -302,8 +303,9 @@ class AdaptiveSampler : private LatticeLayout {
       if (rowsLeft[size_t(u)] == 0) first.push_back(-(u + 1));
 
     tbb::parallel_for_each(first.begin(), first.end(), [&](int task, tbb::feeder<int>& feeder) {
-      thread_local std::vector<int> ready;
-      ready.clear();
+      // Not thread_local: were the source to wait on TBB work of its own (batchDone may), this
+      // thread could run another of these tasks meanwhile, which would feed this one's tasks too.
+      std::vector<int> ready;
       if (task >= 0) {
         const int cy = task;
         for (int b = clearFrom[size_t(cy)]; b < clearTo[size_t(cy)]; ++b) lattice_.clearBlock(b);

@@ -11,11 +11,13 @@
 // of level max(0, max) around each pixel (where a narrow filter reads only unsplit cells, it
 // weighs their corners instead, which is the same sum without the points).
 //
-// A sample's position and colour depend only on its lattice point, and a row of cells is
-// worked on only when neither row beside it is (the rows of even index as the lattice has room
-// for them, and each of odd index once both its neighbours are done), and of two neighbours
-// the same one always runs first: the image does not depend on the number of threads. Pixel
-// rows are filtered as soon as the rows of cells they read are done. Only a strip of lattice
+// A sample's position and colour depend only on its lattice point, a row of cells is worked on
+// only when neither row beside it is (the rows of even index as the lattice has room for them,
+// and each of odd index once both its neighbours are done), and what a row traces and splits
+// does not depend on which of its neighbours ran first (a traced point wins over a filled one,
+// a finer fill over a coarser, and fills of the same size agree): the image does not depend
+// on the number of threads. Pixel rows are filtered as soon as the rows of cells they read are
+// done. Only a strip of lattice
 // rows is held at a time, about SamplingSettings::latticeBytes, so memory grows with the
 // width, not the image.
 //
@@ -40,8 +42,9 @@ struct SamplingSettings {
   PixelFilter filter;
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;      // the window: pixels [x0, x1) x [y0, y1)
   // About the most lattice held at once (more where the filter's reach or a few rows of cells
-  // need more), and a 16th of it a thread for finding split cells' neighbours: 64 MB, which
-  // kept two threads busy at 1920 wide (docs/benchmarks.md).
+  // need more), in blocks of at most a 16th of it, and a 16th of it a thread for finding
+  // split cells' neighbours: 64 MB, which kept two threads busy at 1920 wide
+  // (docs/benchmarks.md).
   size_t latticeBytes = size_t(64) << 20;
   // Adaptive sampling works on the whole window at once, its rows of cells and pixel rows
   // started as the rows they share allow; false, band by band, each band's rows sampled, then

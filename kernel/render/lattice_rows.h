@@ -37,15 +37,18 @@ class LatticeRows {
   // lattice for good.
   enum class Storage { Own, ReusedOnThisThread };
   static constexpr size_t kKeptBytes = size_t(256) << 20;
-  // A block holds as many rows as fit in this, at least one, and no more than `maxBlockRows`.
+  // A block holds the largest power of two of rows that fits in this (and in the caller's
+  // limit), at least one, and no more than `maxBlockRows`.
   static constexpr size_t kBlockBytes = size_t(4) << 20;
 
   // Rows of `width` points of `values` floats. `maxBlockRows` is a power of two: the rows that
-  // one task samples together, so that blocks start where tasks' rows do.
-  LatticeRows(int width, int maxBlockRows, int values, Storage storage)
+  // one task samples together, so that blocks start where tasks' rows do. A block takes no
+  // more than `maxBlockBytes` (nor kBlockBytes) unless one row does.
+  LatticeRows(int width, int maxBlockRows, int values, size_t maxBlockBytes, Storage storage)
       : width_(width), values_(size_t(values)), reuse_(storage == Storage::ReusedOnThisThread) {
     const size_t rowBytes = size_t(width) * (values_ * sizeof(float) + 1);
-    while ((2 << shift_) <= maxBlockRows && rowBytes * (size_t(2) << shift_) <= kBlockBytes) ++shift_;
+    const size_t blockLimit = std::min(kBlockBytes, maxBlockBytes);
+    while ((2 << shift_) <= maxBlockRows && rowBytes * (size_t(2) << shift_) <= blockLimit) ++shift_;
     blockRows_ = 1 << shift_;
     colorBytes_ = rounded(size_t(blockRows_) * size_t(width) * values_ * sizeof(float));
     blockBytes_ = colorBytes_ + rounded(size_t(blockRows_) * size_t(width));
@@ -141,6 +144,7 @@ class LatticeRows {
     return kept;
   }
   static size_t rounded(size_t bytes) { return (bytes + 63) / 64 * 64; }
+  static constexpr size_t kSlabBlocks = 16, kSlabBytes = size_t(64) << 20;
 
   // Every block of every slab free, at this lattice's block size; slabs too small for one go.
   void carvePool() {
@@ -161,8 +165,12 @@ class LatticeRows {
   }
   Block takeBlock() {
     if (pool_.free.empty()) {
-      // A huge page at least, so that small blocks share one instead of faulting a page each.
-      const size_t bytes = std::max(HugePageAllocator<uint8_t>::kHugePage, blockBytes_);
+      // Whole huge pages, with room for kSlabBlocks blocks up to kSlabBytes, one block beyond:
+      // touching any part of a huge page faults all of it in, so a slab of one block of 2.6 MB
+      // would take 4 MB.
+      const size_t hugePage = HugePageAllocator<uint8_t>::kHugePage;
+      const size_t wanted = std::max(blockBytes_, std::min(kSlabBlocks * blockBytes_, kSlabBytes));
+      const size_t bytes = (wanted + hugePage - 1) / hugePage * hugePage;
       pool_.slabs.push_back({HugePageAllocator<uint8_t>().allocate(bytes), bytes});
       const Pool::Slab& s = pool_.slabs.back();
       for (size_t at = (s.bytes / blockBytes_ - 1) * blockBytes_;; at -= blockBytes_) {
