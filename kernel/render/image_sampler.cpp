@@ -116,6 +116,7 @@ class AdaptiveSampler : private LatticeLayout {
     for (float t : tapsY_) sumY += t;
     for (float ty : tapsY_)
       for (float tx : tapsX_) products += double(ty * tx);
+    tapSumX_ = sumX, tapSumY_ = sumY;
     if (std::fabs(products) > 1e-12) {
       cornerWeights(tapsX_, firstTapX_, sumX, cornerWeightsX_);
       cornerWeights(tapsY_, firstTapY_, sumY, cornerWeightsY_);
@@ -650,18 +651,34 @@ class AdaptiveSampler : private LatticeLayout {
         if ((i >= ci || j >= cj) && isSplit(i, j)) return false;
     return true;
   }
+  // Whether the cells that hold pixel (px, p)'s points are unsplit.
+  bool ownCellsUnsplit(int px, int p) {
+    for (int j = firstCorner(p); j < (p + 1) * side_; j += cell_)
+      for (int i = firstCorner(px); i < (px + 1) * side_; i += cell_)
+        if (isSplit(i, j)) return false;
+    return true;
+  }
+
+  // What filterRow reads for a pixel, as fillWhereRead marks it: its points; its cells'
+  // corners; or those and the points on its edges that split neighbours traced or filled.
+  enum : uint8_t { kReadsPoints = 0, kReadsCorners = 1, kReadsCornersAndEdges = 2 };
 
   // The `min` cells refineRow left unfilled that hold the points of pixels in rows [first,
-  // last) that read them. A cell shared by several such pixels is filled once: fill() skips
-  // what it wrote before. Which pixels read only corners goes to `readsCorners` for
-  // filterRow, a byte a pixel of the rows.
+  // last) that read them: pixels with a split cell of their own. A cell shared by several
+  // such pixels is filled once: fill() skips what it wrote before. What each pixel reads goes
+  // to `readsCorners` for filterRow, a byte a pixel of the rows. A pixel whose own cells are
+  // unsplit reads their corners, and the points on its edges a split neighbour traced or
+  // filled, never its cells' filled points (`samples 0 3` contrast 0.15 at 1920 x 1440: 0.813 s to
+  // 0.797 s, medians of 7 alternating; pixels within a float's rounding).
   void fillWhereRead(int first, int last, uint8_t* readsCorners) {
     const int width = windowWidth();
     for (int p = first; p < last; ++p)
       for (int px = 0; px < width; ++px) {
-        const bool corners = readsOnlyCorners(px, p);
-        readsCorners[size_t(p - first) * width + px] = corners;
-        if (corners) continue;
+        const uint8_t reads = readsOnlyCorners(px, p)  ? kReadsCorners
+                              : ownCellsUnsplit(px, p) ? kReadsCornersAndEdges
+                                                       : kReadsPoints;
+        readsCorners[size_t(p - first) * width + px] = reads;
+        if (reads != kReadsPoints) continue;
         for (int j = firstCorner(p); j < (p + 1) * side_; j += cell_)
           for (int i = firstCorner(px); i < (px + 1) * side_; i += cell_)
             if (!isSplit(i, j)) fill(i, j, cell_);
@@ -811,8 +828,8 @@ class AdaptiveSampler : private LatticeLayout {
     int width = windowWidth();
     const int taps = int(tapsX_.size());
     for (int px = 0; px < width; ++px) {
-      if (readsCorners && readsCorners[px]) {
-        filterFromCorners(px, p, rgba + 4 * size_t(px));
+      if (readsCorners && readsCorners[px] != kReadsPoints) {
+        filterFromCorners(px, p, rgba + 4 * size_t(px), readsCorners[px] == kReadsCornersAndEdges);
         continue;
       }
       double sum[4] = {0, 0, 0, 0}, weights = 0;
@@ -837,22 +854,63 @@ class AdaptiveSampler : private LatticeLayout {
     }
   }
 
-  void filterFromCorners(int px, int p, float* rgba) {
+  // Pixel (px, p) from its cells' corners, and with `edges` what the points on its edges that
+  // split neighbours traced or filled add (addEdgePoints).
+  void filterFromCorners(int px, int p, float* rgba, bool edges) {
     const std::vector<double>& wx = cornerWeightsX_[size_t(px & (phases() - 1))];  // phases(): a power of two
     const std::vector<double>& wy = cornerWeightsY_[size_t(p & (phases() - 1))];
     // The usual counts of corners a side with their loops unrolled, the same sums in the same
     // order: 2 for cells of a pixel (`samples 0 3` at 1920 x 1440: 0.827 s to 0.815 s, and 0.830 s
     // to 0.807 s written out by hand, medians of 7 alternating), 3 for cells of half a pixel.
-    if (wx.size() == 2 && wy.size() == 2) return sumCorners<2>(wx.data(), wy.data(), 2, 2, px, p, rgba);
-    if (wx.size() == 3 && wy.size() == 3) return sumCorners<3>(wx.data(), wy.data(), 3, 3, px, p, rgba);
-    sumCorners<0>(wx.data(), wy.data(), int(wx.size()), int(wy.size()), px, p, rgba);
+    double sum[4] = {0, 0, 0, 0};
+    if (wx.size() == 2 && wy.size() == 2)
+      sumCorners<2>(wx.data(), wy.data(), 2, 2, px, p, sum);
+    else if (wx.size() == 3 && wy.size() == 3)
+      sumCorners<3>(wx.data(), wy.data(), 3, 3, px, p, sum);
+    else
+      sumCorners<0>(wx.data(), wy.data(), int(wx.size()), int(wy.size()), px, p, sum);
+    if (edges) addEdgePoints(px, p, sum);
+    for (int q = 0; q < 4; ++q) rgba[q] = static_cast<float>(sum[q]);
+  }
+
+  // What the points on the upper and left edges of pixel (px, p), whose own cells are unsplit,
+  // add to its corners' sum where a split neighbour beyond the edge traced or filled them more
+  // finely: each such point's tap weight times its difference from the bilinear value its own
+  // cell gives it. Its own cell's fill would have kept exactly those points, and filled every
+  // other point with that bilinear value.
+  void addEdgePoints(int px, int p, double sum[4]) {
+    const int i0 = px * side_, j0 = p * side_;
+    const uint8_t cellMark = static_cast<uint8_t>(kInterpolated + log2Of(cell_));
+    const double norm = 1.0 / (tapSumX_ * tapSumY_);
+    // Point (i, j) on the edge of the own cell from corner a to corner b, t of the way.
+    auto add = [&](int i, int j, const float* a, const float* b, double t) {
+      const uint8_t state = lattice_.state(i, j);
+      if (state != kTraced && (state == kEmpty || state >= cellMark)) return;
+      const int tx = i - i0 - firstTapX_, ty = j - j0 - firstTapY_;
+      if (tx < 0 || tx >= int(tapsX_.size()) || ty < 0 || ty >= int(tapsY_.size())) return;
+      const double w = double(tapsX_[size_t(tx)]) * double(tapsY_[size_t(ty)]) * norm;
+      const float* v = lattice_.color(i, j);
+      for (int q = 0; q < 4; ++q) sum[q] += w * (double(v[q]) - ((1 - t) * a[q] + t * b[q]));
+    };
+    if (p > 0 && j0 == firstCorner(p))  // the upper edge is the edge of cells
+      for (int ci = firstCorner(px); ci < i0 + side_; ci += cell_) {
+        if (!isSplit(ci, j0 - cell_)) continue;
+        const float *a = lattice_.color(ci, j0), *b = lattice_.color(ci + cell_, j0);
+        for (int i = std::max(ci, i0); i < std::min(ci + cell_, i0 + side_); ++i) add(i, j0, a, b, double(i - ci) / cell_);
+      }
+    if (px > 0 && i0 == firstCorner(px))  // the left edge is
+      for (int cj = firstCorner(p); cj < j0 + side_; cj += cell_) {
+        if (!isSplit(i0 - cell_, cj)) continue;
+        const float *a = lattice_.color(i0, cj), *b = lattice_.color(i0, cj + cell_);
+        // A corner both edges hold adds nothing: it is traced, and its own bilinear value.
+        for (int j = std::max(cj, j0); j < std::min(cj + cell_, j0 + side_); ++j) add(i0, j, a, b, double(j - cj) / cell_);
+      }
   }
   // The corners' weighed sum for filterFromCorners: `columns` x `rows` corners, or kCorners x
   // kCorners when that is not 0.
   template <int kCorners>
-  void sumCorners(const double* wx, const double* wy, int columns, int rows, int px, int p, float* rgba) {
+  void sumCorners(const double* wx, const double* wy, int columns, int rows, int px, int p, double sum[4]) {
     if constexpr (kCorners > 0) columns = rows = kCorners;
-    double sum[4] = {0, 0, 0, 0};
     for (int l = 0; l < rows; ++l) {
       const float* c = lattice_.color(firstCorner(px), firstCorner(p) + l * cell_);
       for (int k = 0; k < columns; ++k, c += kPointValues * cell_) {
@@ -860,7 +918,6 @@ class AdaptiveSampler : private LatticeLayout {
         for (int q = 0; q < 4; ++q) sum[q] += w * c[q];
       }
     }
-    for (int q = 0; q < 4; ++q) rgba[q] = static_cast<float>(sum[q]);
   }
 
   // The nearest depth among the pixel's own lattice points; 0 when none of them hit anything
@@ -880,6 +937,7 @@ class AdaptiveSampler : private LatticeLayout {
   LatticeRows lattice_;
   std::atomic<uint64_t> samples_{0};
   std::vector<std::vector<double>> cornerWeightsX_, cornerWeightsY_;  // see cornerWeights
+  double tapSumX_ = 1, tapSumY_ = 1;                                  // the filter's taps' sums
   bool fromCorners_ = false;                           // see canFilterFromCorners
   std::vector<uint8_t> readsCorners_;                  // see fillWhereRead, for the rows being filtered
 };

@@ -9,7 +9,8 @@
 // neighbours. A cell that is not split fills the finer lattice points inside it by
 // bilinear interpolation of its corners. The pixel filter then gathers the lattice points
 // of level max(0, max) around each pixel (where a narrow filter reads only unsplit cells, it
-// weighs their corners instead, which is the same sum without the points).
+// weighs their corners instead, which is the same sum without the points, plus what the
+// points a split neighbour traced or filled on the pixel's edges add).
 //
 // A sample's position and colour depend only on its lattice point, a row of cells is worked on
 // only when neither row beside it is (the rows of even index as the lattice has room for them,
