@@ -116,7 +116,7 @@ class AdaptiveSampler : private LatticeLayout {
     for (float t : tapsY_) sumY += t;
     for (float ty : tapsY_)
       for (float tx : tapsX_) products += double(ty * tx);
-    tapSumX_ = sumX, tapSumY_ = sumY;
+    edgeTapNorm_ = 1.0 / (sumX * sumY);
     if (std::fabs(products) > 1e-12) {
       cornerWeights(tapsX_, firstTapX_, sumX, cornerWeightsX_);
       cornerWeights(tapsY_, firstTapY_, sumY, cornerWeightsY_);
@@ -130,17 +130,16 @@ class AdaptiveSampler : private LatticeLayout {
     // Otherwise band by band (uniform sampling, whose rows share nothing, and rows of cells
     // too tall to stream). A band is worked on at once. Each ends in a wait for the slowest
     // thread, so it is tall: up to 512 lattice rows where the lattice takes no more than
-    // kBandBytes (bench/scenes/aa.mi, median of 7: 64 rows 0.146 s, 128 rows 0.139 s, 256
+    // the budget (bench/scenes/aa.mi, median of 7: 64 rows 0.146 s, 128 rows 0.139 s, 256
     // rows 0.137 s, 512 rows 0.134 s with `samples 1 3`; 0.057 s to 0.049 s with `samples 0
     // 2`), at least 64 rows, and no more than an eighth of the window, whose progress is shown
-    // band by band. Memory stays a strip of
-    // the image. Even, so both halves of a band are the same size. 64 MB rather than 32: at
+    // band by band. Memory stays a strip of the image. Even, so both halves of a band are the
+    // same size. 64 MB rather than 32: at
     // level 3 a lattice row of a 1920-wide image takes 322 KB, and bands of 13 pixel rows
     // waited more than they worked (`samples 0 3` at 1920 x 1440, medians of 5 alternating,
     // with the filter's finer tasks below: 1.212 s at 32 MB, 1.153 s at 64, 1.149 s at 128).
-    const size_t kBandBytes = settings_.latticeBytes;
     const size_t rowBytes = size_t(nx_) * (kPointValues * sizeof(float) + 1);
-    const int rows = std::min(int(std::clamp<size_t>(kBandBytes / rowBytes, 64, 512)), std::max(64, (windowY_ + 7) / 8));
+    const int rows = std::min(int(std::clamp<size_t>(settings_.latticeBytes / rowBytes, 64, 512)), std::max(64, (windowY_ + 7) / 8));
     int band = std::max(8, (rows + cell_ - 1) / cell_);
     // A band's lattice stays near kMaxBandBytes, but holds two rows of cells at least, which
     // can take more: `samples -6 4` at 1920 x 1080 took 5.9 GB without this, and at 4096 wide
@@ -229,9 +228,9 @@ class AdaptiveSampler : private LatticeLayout {
   // its rows (and for those of a last row of odd index below it); each row of odd index as
   // soon as both its neighbours are done: never beside a row at work. What a row traces and
   // splits does not depend on which neighbour ran first (refineRow), so the image is the same
-  // on any number of threads, and the same as band by band. Pixel
-  // rows are filtered in units (a row, the rows of one cell when cells are taller than a pixel,
-  // or kFilterChunk for a wide filter), each once the cell rows it reads are done. Filling a
+  // on any number of threads, and the same as band by band. Pixel rows are filtered in units (a
+  // row, the rows of one cell when cells are taller than a pixel, or kFilterChunk for a wide
+  // filter), each once the cell rows it reads are done. Filling a
   // unit from its cells' corners writes their lower edge too, which the cell row below traces
   // and a next unit fills: it also waits for that row, and for the unit above to be filled.
   // Lattice blocks are given back as the units above them are filtered.
@@ -501,14 +500,16 @@ class AdaptiveSampler : private LatticeLayout {
       const int levelShift = log2Of(s), levelRows = cell_ >> levelShift, levelColumns = (cellsX_ * cell_) >> levelShift;
       const size_t gridCells = size_t(levelRows) * size_t(levelColumns);
       const bool indexed = levelRows > 1 && !batch.empty() && gridCells * sizeof(uint32_t) <= settings_.latticeBytes / 16;
+      auto placeOf = [&](int64_t cell) {
+        return size_t((keyJ(cell) - j0) >> levelShift) * size_t(levelColumns) + size_t(keyI(cell) >> levelShift);
+      };
       if (indexed) {
         if (cellAt.size() < gridCells) cellAt.resize(gridCells);
-        for (size_t k = 0; k < cells.size(); ++k)
-          cellAt[size_t((keyJ(cells[k]) - j0) >> levelShift) * size_t(levelColumns) + size_t(keyI(cells[k]) >> levelShift)] = uint32_t(k);
+        for (size_t k = 0; k < cells.size(); ++k) cellAt[placeOf(cells[k])] = uint32_t(k);
       }
       auto find = [&](int64_t there, size_t& at) {
         if (indexed) {
-          at = cellAt[size_t((keyJ(there) - j0) >> levelShift) * size_t(levelColumns) + size_t(keyI(there) >> levelShift)];
+          at = cellAt[placeOf(there)];
           return at < cells.size() && cells[at] == there;
         }
         auto found = std::lower_bound(cells.begin(), cells.end(), there);
@@ -641,15 +642,17 @@ class AdaptiveSampler : private LatticeLayout {
   // A cell is split exactly when its centre is traced: no other cell's split traces that point.
   bool isSplit(int i0, int j0) { return lattice_.state(i0 + cell_ / 2, j0 + cell_ / 2) == kTraced; }
 
-  // Whether pixel (px, p) of the window is filtered from its corners (see canFilterFromCorners):
-  // the cells that hold its points, and those beside its left and upper edges when the edges
-  // are cells' edges, unsplit.
-  bool readsOnlyCorners(int px, int p) {
+  // Whether a cell beside pixel (px, p)'s left or upper edge, where the edge is cells' edge, is
+  // split. A pixel whose own cells and these are unsplit reads only its cells' corners.
+  bool splitBeyondEdges(int px, int p) {
     const int i0 = px * side_, j0 = p * side_, ci = firstCorner(px), cj = firstCorner(p);
-    for (int j = cj - (j0 == cj && p > 0 ? cell_ : 0); j < j0 + side_; j += cell_)
-      for (int i = ci - (i0 == ci && px > 0 ? cell_ : 0); i < i0 + side_; i += cell_)
-        if ((i >= ci || j >= cj) && isSplit(i, j)) return false;
-    return true;
+    if (p > 0 && j0 == cj)
+      for (int i = ci; i < i0 + side_; i += cell_)
+        if (isSplit(i, cj - cell_)) return true;
+    if (px > 0 && i0 == ci)
+      for (int j = cj; j < j0 + side_; j += cell_)
+        if (isSplit(ci - cell_, j)) return true;
+    return false;
   }
   // Whether the cells that hold pixel (px, p)'s points are unsplit.
   bool ownCellsUnsplit(int px, int p) {
@@ -674,9 +677,9 @@ class AdaptiveSampler : private LatticeLayout {
     const int width = windowWidth();
     for (int p = first; p < last; ++p)
       for (int px = 0; px < width; ++px) {
-        const uint8_t reads = readsOnlyCorners(px, p)  ? kReadsCorners
-                              : ownCellsUnsplit(px, p) ? kReadsCornersAndEdges
-                                                       : kReadsPoints;
+        const uint8_t reads = !ownCellsUnsplit(px, p) ? kReadsPoints
+                              : splitBeyondEdges(px, p) ? kReadsCornersAndEdges
+                                                        : kReadsCorners;
         readsCorners[size_t(p - first) * width + px] = reads;
         if (reads != kReadsPoints) continue;
         for (int j = firstCorner(p); j < (p + 1) * side_; j += cell_)
@@ -881,14 +884,13 @@ class AdaptiveSampler : private LatticeLayout {
   void addEdgePoints(int px, int p, double sum[4]) {
     const int i0 = px * side_, j0 = p * side_;
     const uint8_t cellMark = static_cast<uint8_t>(kInterpolated + log2Of(cell_));
-    const double norm = 1.0 / (tapSumX_ * tapSumY_);
     // Point (i, j) on the edge of the own cell from corner a to corner b, t of the way.
     auto add = [&](int i, int j, const float* a, const float* b, double t) {
       const uint8_t state = lattice_.state(i, j);
       if (state != kTraced && (state == kEmpty || state >= cellMark)) return;
       const int tx = i - i0 - firstTapX_, ty = j - j0 - firstTapY_;
       if (tx < 0 || tx >= int(tapsX_.size()) || ty < 0 || ty >= int(tapsY_.size())) return;
-      const double w = double(tapsX_[size_t(tx)]) * double(tapsY_[size_t(ty)]) * norm;
+      const double w = double(tapsX_[size_t(tx)]) * double(tapsY_[size_t(ty)]) * edgeTapNorm_;
       const float* v = lattice_.color(i, j);
       for (int q = 0; q < 4; ++q) sum[q] += w * (double(v[q]) - ((1 - t) * a[q] + t * b[q]));
     };
@@ -937,7 +939,7 @@ class AdaptiveSampler : private LatticeLayout {
   LatticeRows lattice_;
   std::atomic<uint64_t> samples_{0};
   std::vector<std::vector<double>> cornerWeightsX_, cornerWeightsY_;  // see cornerWeights
-  double tapSumX_ = 1, tapSumY_ = 1;                                  // the filter's taps' sums
+  double edgeTapNorm_ = 1;  // 1 over the filter's taps' sums' product: addEdgePoints' weights
   bool fromCorners_ = false;                           // see canFilterFromCorners
   std::vector<uint8_t> readsCorners_;                  // see fillWhereRead, for the rows being filtered
 };
