@@ -146,19 +146,31 @@ class AdaptiveSampler : private LatticeLayout {
     // takes 2.8 GB with it (docs/language.md).
     band = std::max(2, std::min(band, int(std::min<size_t>(kMaxBandBytes / (rowBytes * size_t(cell_)), 1 << 20))));
     band += band & 1;
+    // Uniform sampling's rows share nothing and cost about the same, so its bands need no
+    // height to keep the threads busy: 64 rows, within an eighth of the budget, touch fewer
+    // fresh pages (uniform 16 at 1920 x 1440, medians of 7 alternating, with each row's block
+    // cleared by its own task below: 2.049 s to 1.993 s, and 1.981 s to 1.947 s in a second run; the same image).
+    if (cell_ == 1) band = int(std::clamp<size_t>(settings_.latticeBytes / 8 / rowBytes, 8, 64));
     int pixelRows = settings_.y1 - settings_.y0, nextPixelRow = 0;
     for (int cy0 = 0; cy0 < cellsY_; cy0 += band) {
       int cy1 = std::min(cellsY_, cy0 + band);
-      lattice_.extendTo(cy1 * cell_);
       if (cell_ == 1) {
+        // A block holds one row here (blocks hold no more rows than a cell), cleared by the
+        // task that samples it: the first band's fresh pages are then faulted in on every
+        // thread, not on this one while the others wait.
+        const int firstNew = lattice_.endBlock();
+        lattice_.holdThrough(lattice_.blockOf(cy1));
+        for (int b = std::max(firstNew, lattice_.blockOf(cy1)); b < lattice_.endBlock(); ++b) lattice_.clearBlock(b);
         // Uniform sampling refines nothing, so rows share nothing: a row a task balances best (measured).
         tbb::parallel_for(cy0, cy1, [&](int cy) {
+          if (lattice_.blockOf(cy) >= firstNew) lattice_.clearBlock(lattice_.blockOf(cy));
           uint64_t taken = 0;
           sampleUniformRows(cy, cy + 1, taken);
           samples_ += taken;
           source_.batchDone();
         });
       } else {
+        lattice_.extendTo(cy1 * cell_);
         sampleBand(cy0, cy1);
       }
       // Points on the band's lower edge may still be refined by the next band.
