@@ -82,6 +82,17 @@ TEST(CommandLine, RenderOverrides) {
     CommandLine badJitter;
     EXPECT_FALSE(parse({"-jitter", amount}, badJitter, problem)) << amount;
   }
+  CommandLine grown;
+  ASSERT_TRUE(parse({"-contrast_growth", "4", "a.mi"}, grown, problem)) << problem;
+  EXPECT_EQ(grown.contrastGrowth, 4.0f);
+  EXPECT_EQ(CommandLine().contrastGrowth, 0.0f);  // not given: the options'
+  for (const char* growth : {"0.5", "0", "-2", "nan", "inf", "x"}) {
+    CommandLine badGrowth;
+    EXPECT_FALSE(parse({"-contrast_growth", growth}, badGrowth, problem)) << growth;
+  }
+  CommandLine badGrowth;
+  EXPECT_FALSE(parse({"-contrast_growth", "0.5"}, badGrowth, problem));
+  EXPECT_EQ(problem, "-contrast_growth takes a number of at least 1 (1: mental ray's rule)");
   CommandLine badJitter;
   EXPECT_FALSE(parse({"-jitter", "1.5"}, badJitter, problem));
   EXPECT_EQ(problem, "-jitter takes a number from 0 (samples on the lattice) to 1");

@@ -226,6 +226,26 @@ TEST(ImageSampler, ContrastDecidesWhereToRefine) {
   EXPECT_EQ(fine.count.load(), uint64_t((kSize / 2 + 1) * (kSize / 2 + 1)));
 }
 
+// sandray's contrast growth: each level finer than `min` splits on the contrast times the
+// growth as many times over. The ramp's corners differ by 0.16 across a 4-pixel cell and 0.08
+// across a 2-pixel one, against a contrast of 0.05.
+TEST(ImageSampler, ContrastGrowthRaisesTheContrastOfFinerLevels) {
+  auto ramp = [](float x, float) { return 0.04f * x; };
+  auto countFor = [&](float growth) {
+    FunctionSource source(ramp);
+    SamplingSettings s = settings(-2, 0);
+    for (float& c : s.contrast) c = 0.05f;
+    s.contrastGrowth = growth;
+    render(s, source);
+    return source.count.load();
+  };
+  const uint64_t everyPixel = uint64_t(kSize + 1) * (kSize + 1), everyOther = uint64_t(kSize / 2 + 1) * (kSize / 2 + 1);
+  EXPECT_EQ(countFor(1), everyPixel);      // 0.08 > 0.05: the 2-pixel cells split too
+  EXPECT_EQ(countFor(1.5f), everyPixel);   // 0.08 > 0.075
+  EXPECT_EQ(countFor(2), everyOther);      // 0.08 < 0.1: they do not
+  EXPECT_EQ(countFor(100), everyOther);    // the `min` cells still split on the contrast itself
+}
+
 // The price of starting coarse: a line thinner than the min cell falls between its corners.
 TEST(ImageSampler, ALineThinnerThanTheMinCellIsMissed) {
   auto line = [](float x, float) { return x > 9.3f && x < 9.5f ? 1.0f : 0.0f; };

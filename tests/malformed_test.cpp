@@ -221,6 +221,15 @@ TEST(Malformed, OptionsSamplesNotInteger) {
             "t.mi:2:11: expected the minimum and maximum sampling level after 'samples', found 'on'");
 }
 
+TEST(Malformed, OptionsContrastGrowthWithoutANumber) {
+  EXPECT_EQ(firstError("options \"o\"\n  contrast growth on\nend options\n"),
+            "t.mi:2:19: expected a factor the contrast grows by at each level finer than the minimum (sandray's own) "
+            "after 'contrast growth', found 'on'");
+  // `contrast` alone is still mental ray's colour.
+  EXPECT_EQ(firstError("options \"o\"\n  contrast 0.1 0.1\nend options\n"),
+            "t.mi:3:1: expected a contrast color (3 or 4 numbers) after 'contrast', found 'end'");
+}
+
 TEST(Malformed, OptionsMissingEnd) {
   EXPECT_EQ(firstError("options \"o\"\n  samples 1 2\n"), "t.mi:3:1: expected 'end options', found end of input");
 }

@@ -242,6 +242,41 @@ TEST(Renderer, ContrastAndFilterOverridesWinOverTheOptions) {
   EXPECT_LT(triangle[(8 * 16 + 7) * 4], 0.5f);
 }
 
+// The options' `contrast growth` (sandray's own) and -contrast_growth over it: a growth of 16
+// keeps the 2-pixel cells beside the edge from splitting at contrast 0.1 (they would need a
+// difference of 1.6), so fewer eye rays than mental ray's rule; one below 1 is refused with a
+// warning at the statement, and mental ray's rule used.
+TEST(Renderer, ContrastGrowthComesFromTheOptionsOrTheCommandLine) {
+  uint64_t plain = 0, grown = 0, fromCommandLine = 0, refused = 0;
+  renderHalfPlane("samples -2 0 contrast 0.1 0.1 0.1 0.1", {}, &plain, 0.1f);
+  renderHalfPlane("samples -2 0 contrast 0.1 0.1 0.1 0.1 contrast growth 16", {}, &grown, 0.1f);
+  render::RenderOverrides growth;
+  growth.contrastGrowth = true;
+  growth.contrastGrowthFactor = 16;
+  renderHalfPlane("samples -2 0 contrast 0.1 0.1 0.1 0.1 contrast growth 1", growth, &fromCommandLine, 0.1f);
+  EXPECT_LT(grown, plain);
+  EXPECT_EQ(fromCommandLine, grown);
+
+  RenderSession session;
+  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
+                   "options \"opt\" samples -2 0\n  contrast growth 0.5 end options\n"
+                   "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16 end camera\n"
+                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
+                   "material \"m\" \"t_const\" (\"value\" 1 1 1 1) end material\n"
+                   "object \"half\" group 0.1 -9 0 9 -9 0 9 9 0 0.1 9 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
+                   "instance \"h\" \"half\" material \"m\" end instance\n"
+                   "instgroup \"root\" \"cam_i\" \"h\" end instgroup\n"
+                   "render \"root\" \"cam_i\" \"opt\"\n", "growth.mi");
+  refused = session.renderer.statistics().eyeRays;
+  bool warned = false;
+  for (const std::string& w : session.run.warnings())
+    warned |= w.find("growth.mi:4:3: contrast growth takes a number of at least 1") != std::string::npos;
+  std::string all;
+  for (const std::string& w : session.run.warnings()) all += w + "\n";
+  EXPECT_TRUE(warned) << all;
+  EXPECT_EQ(refused, plain);
+}
+
 // -window renders only its pixels, and those as the whole image has them.
 TEST(Renderer, WindowOverrideRendersOnlyItsPixels) {
   const std::vector<float> whole = renderHalfPlane("samples 0 1", {}, nullptr, 0.1f);

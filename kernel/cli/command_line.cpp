@@ -2,6 +2,7 @@
 
 #include <boost/program_options.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <iterator>
 #include <sstream>
@@ -98,6 +99,7 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
       ("window", new UpTo<int>(&out.window, 4), "render only pixels xl..xh-1, yl..yh-1 of the image (xl yl xh yh, from the lower left), over the camera's window")
       ("samples", new UpTo<int>(&out.samples, 2), "minimum and maximum sampling level, over the options'")
       ("contrast", new UpTo<std::string>(&contrastTokens, 4), "the contrast r g b [a] that adaptive sampling refines at, over the options'")
+      ("contrast_growth", po::value<float>(&out.contrastGrowth), "what the contrast is multiplied by at each level finer than the minimum (1: mental ray's rule; 4: by a cell's area), over the options'")
       ("jitter", po::value<float>(&out.jitter), "move each sample by up to this share (0 to 1) of the finest sample spacing, over the options'")
       ("filter", new UpTo<std::string>(&out.filter, 3), "the pixel filter: box, triangle, gauss, mitchell or lanczos [width [height]]")
       ("trace_depth", new UpTo<int>(&out.traceDepth, 3), "reflection, refraction and sum trace depth")
@@ -123,13 +125,14 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
   int style = po::command_line_style::allow_long_disguise | po::command_line_style::allow_guessing |
               po::command_line_style::long_allow_next | po::command_line_style::allow_long |
               po::command_line_style::long_allow_adjacent;
-  bool taskSizeGiven = false, jitterGiven = false;
+  bool taskSizeGiven = false, jitterGiven = false, growthGiven = false;
   try {
     po::variables_map vm;
     po::store(po::command_line_parser(argc, argv).options(all).positional(positional).style(style).run(), vm);
     po::notify(vm);
     taskSizeGiven = vm.count("task_size") > 0;
     jitterGiven = vm.count("jitter") > 0;
+    growthGiven = vm.count("contrast_growth") > 0;
   } catch (const po::ambiguous_option& e) {
     std::string list;
     for (const std::string& a : e.alternatives()) list += (list.empty() ? "-" : ", -") + a;
@@ -175,6 +178,10 @@ bool parseCommandLine(int argc, const char* const* argv, CommandLine& out, std::
   if (!contrastTokens.empty() &&
       (out.contrast.size() < 3 || std::any_of(out.contrast.begin(), out.contrast.end(), [](float c) { return !(c >= 0); }))) {
     problem = "-contrast takes three or four numbers of at least 0: r g b [a]";
+    return false;
+  }
+  if (growthGiven && !(out.contrastGrowth >= 1 && std::isfinite(out.contrastGrowth))) {
+    problem = "-contrast_growth takes a number of at least 1 (1: mental ray's rule)";
     return false;
   }
   if (jitterGiven && !(out.jitter >= 0 && out.jitter <= 1)) {

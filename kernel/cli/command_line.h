@@ -19,6 +19,7 @@ struct CommandLine {
   std::vector<int> window;                           // -window xl yl xh yh
   std::vector<float> contrast;                       // -contrast r g b [a]
   float jitter = -1;                                 // -jitter j, 0..1; -1: the options'
+  float contrastGrowth = 0;                          // -contrast_growth g, at least 1; 0: the options'
   std::vector<std::string> filter;                   // -filter type [width [height]]
   std::string outputPath, outputType;              // -o / -file_name, -file_type
   std::string sandbox = "untrusted";  // -sandbox off|untrusted|all

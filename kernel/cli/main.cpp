@@ -78,6 +78,10 @@ int main(int argc, char** argv) {
       overrides.contrast = true;
       for (size_t k = 0; k < 4; ++k) overrides.contrastValues[k] = k < cl.contrast.size() ? cl.contrast[k] : 0.1f;
     }
+    if (cl.contrastGrowth >= 1) {
+      overrides.contrastGrowth = true;
+      overrides.contrastGrowthFactor = cl.contrastGrowth;
+    }
     if (cl.jitter >= 0) {
       overrides.jitter = true;
       overrides.jitterAmount = cl.jitter;

@@ -37,6 +37,7 @@ const std::vector<StatementSpec> kOptions = {
     {"samplelock", "B", "on or off"},
     {"contrast", "F F F F?", "a contrast color (3 or 4 numbers)"},
     {"time contrast", "F F F F?", "a contrast color (3 or 4 numbers)"},
+    {"contrast growth", "F", "a factor the contrast grows by at each level finer than the minimum (sandray's own)"},
     {"contour store", "L", "a contour store shader"},
     {"contour contrast", "L", "a contour contrast shader"},
     {"jitter", "F", "a jitter amount"},

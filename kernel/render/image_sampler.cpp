@@ -1,6 +1,7 @@
 #include "render/image_sampler.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -117,6 +118,14 @@ class AdaptiveSampler : private LatticeLayout {
     for (float ty : tapsY_)
       for (float tx : tapsX_) products += double(ty * tx);
     edgeTapNorm_ = 1.0 / (sumX * sumY);
+    // The contrast of each level from `min` down, the finest last.
+    std::array<float, 4> contrast;
+    std::copy_n(s.contrast, 4, contrast.begin());
+    const float growth = std::isfinite(s.contrastGrowth) && s.contrastGrowth > 0 ? s.contrastGrowth : 1.0f;
+    for (int level = minLevel_; level <= std::max(minLevel_, maxLevel_); ++level) {
+      levelContrast_.push_back(contrast);
+      for (float& c : contrast) c *= growth;
+    }
     if (std::fabs(products) > 1e-12) {
       cornerWeights(tapsX_, firstTapX_, sumX, cornerWeightsX_);
       cornerWeights(tapsY_, firstTapY_, sumY, cornerWeightsY_);
@@ -457,6 +466,11 @@ class AdaptiveSampler : private LatticeLayout {
     refineRow(j0, taken);
   }
 
+  // The contrast that splits a cell of side s (lattice steps).
+  const float* contrastOf(int s) const {
+    return levelContrast_[size_t(__builtin_ctz(unsigned(cell_)) - __builtin_ctz(unsigned(s)))].data();
+  }
+
   bool differs(int i0, int j0, int s) {
     const float* c[4] = {lattice_.color(i0, j0), lattice_.color(i0 + s, j0), lattice_.color(i0, j0 + s),
                          lattice_.color(i0 + s, j0 + s)};
@@ -466,8 +480,9 @@ class AdaptiveSampler : private LatticeLayout {
     for (int k = 0; k < 4; ++k) lo[k] = hi[k] = c[0][k];
     for (int corner = 1; corner < 4; ++corner)
       for (int k = 0; k < 4; ++k) lo[k] = std::min(lo[k], c[corner][k]), hi[k] = std::max(hi[k], c[corner][k]);
+    const float* contrast = contrastOf(s);
     bool any = false;
-    for (int k = 0; k < 4; ++k) any |= hi[k] - lo[k] > settings_.contrast[k];
+    for (int k = 0; k < 4; ++k) any |= hi[k] - lo[k] > contrast[k];
     return any;
   }
 
@@ -599,13 +614,14 @@ class AdaptiveSampler : private LatticeLayout {
                          lattice_.color(i0 + s, c0 + s)};
     const int mids[4][2] = {{i0, c0 + h}, {i0 + s, c0 + h}, {i0 + h, c0}, {i0 + h, c0 + s}};
     const bool inRow[4] = {true, true, c0 != j0, c0 + s != j0 + cell_};
+    const float* contrast = contrastOf(s);
     for (int m = 0; m < 4; ++m) {
       if (!inRow[m] || lattice_.state(mids[m][0], mids[m][1]) != kTraced) continue;
       const float* v = lattice_.color(mids[m][0], mids[m][1]);
       for (int k = 0; k < 4; ++k) {
         float lo = std::min({c[0][k], c[1][k], c[2][k], c[3][k], v[k]});
         float hi = std::max({c[0][k], c[1][k], c[2][k], c[3][k], v[k]});
-        if (hi - lo > settings_.contrast[k]) return true;
+        if (hi - lo > contrast[k]) return true;
       }
     }
     return false;
@@ -952,6 +968,7 @@ class AdaptiveSampler : private LatticeLayout {
   std::atomic<uint64_t> samples_{0};
   std::vector<std::vector<double>> cornerWeightsX_, cornerWeightsY_;  // see cornerWeights
   double edgeTapNorm_ = 1;  // 1 over the filter's taps' sums' product: addEdgePoints' weights
+  std::vector<std::array<float, 4>> levelContrast_;   // the contrast of each level, `min`'s first
   bool fromCorners_ = false;                           // see canFilterFromCorners
   std::vector<uint8_t> readsCorners_;                  // see fillWhereRead, for the rows being filtered
 };

@@ -3,10 +3,11 @@
 // Samples lie on a lattice. Level n has 2^n points per pixel side (negative n: one point
 // per 2^-n pixels). The window is cut into cells the size of the `min` lattice; a cell
 // whose four corner samples differ by more than `contrast` in any channel is split into
-// four, down to the `max` lattice. So is a cell beside a split one of its size when the
-// point that split traced on their shared edge differs from its corners (edges between
-// rows of `min` cells excepted): a feature caught at one cell's corner is followed into its
-// neighbours. A cell that is not split fills the finer lattice points inside it by
+// four, down to the `max` lattice (with sandray's own contrastGrowth g above 1, a cell k
+// levels finer than `min` splits only where they differ by more than contrast * g^k). So is
+// a cell beside a split one of its size when the point that split traced on their shared
+// edge differs from its corners by as much (edges between rows of `min` cells excepted): a
+// feature caught at one cell's corner is followed into its neighbours. A cell that is not split fills the finer lattice points inside it by
 // bilinear interpolation of its corners. The pixel filter then gathers the lattice points
 // of level max(0, max) around each pixel (where a narrow filter reads only unsplit cells, it
 // weighs their corners instead, which is the same sum without the points, plus what the
@@ -39,6 +40,11 @@ namespace sandray::render {
 struct SamplingSettings {
   int minLevel = -2, maxLevel = 0;         // mental ray's defaults
   float contrast[4] = {0.1f, 0.1f, 0.1f, 0.1f};
+  // What the contrast is multiplied by at each level finer than `min`: 1, mental ray's rule,
+  // splits cells of every size on the same contrast; 4 weighs a cell's contrast by its area,
+  // the share of a `min` cell its interpolation can get wrong (at 1920 x 1440, bench/scenes/aa.mi
+  // reaches uniform 16's error in three quarters of the time that mental ray's rule takes).
+  float contrastGrowth = 1;
   float jitter = 0;                        // 0..1 of the finest sample spacing
   PixelFilter filter;
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;      // the window: pixels [x0, x1) x [y0, y1)

@@ -54,6 +54,8 @@ struct ViewOverrides {
   float contrastValues[4] = {0, 0, 0, 0};
   bool jitter = false;                   // -jitter j
   float jitterAmount = 0;
+  bool contrastGrowth = false;           // -contrast_growth g
+  float contrastGrowthFactor = 1;
   bool traceDepth = false;               // -trace_depth reflect refract sum
   int reflectionDepth = 0, refractionDepth = 0, traceDepthSum = 0;
 };

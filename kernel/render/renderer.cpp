@@ -401,6 +401,17 @@ bool Renderer::renderFrame(const db::Database& db, const db::StoredElement& root
   const float contrast[4] = {opt->contrast.r, opt->contrast.g, opt->contrast.b, opt->contrast.a};
   std::copy(contrast, contrast + 4, sampling.contrast);
   sampling.jitter = opt->jitter;
+  // sandray's own contrast growth: the command line's, else the options'.
+  if (overrides_.contrastGrowth) {
+    sampling.contrastGrowth = overrides_.contrastGrowthFactor;
+  } else if (const mi::Statement* g = find(options.element, "contrast growth"); g && !g->args.empty()) {
+    const double growth = g->args[0].number;
+    if (growth >= 1 && std::isfinite(growth))
+      sampling.contrastGrowth = static_cast<float>(growth);
+    else
+      messages.warning(Module::Render, g->location,
+                       "contrast growth takes a number of at least 1 (1: mental ray's rule): 1 is used");
+  }
   sampling.x0 = cs.windowXl;
   sampling.y0 = cs.windowYl;
   sampling.x1 = cs.windowXh;
