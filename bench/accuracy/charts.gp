@@ -25,6 +25,8 @@ plot dir.'/aa.csv' using 5:(keep(6, 'uniform')) title 'uniform 1/4/16/64 spp' lw
      '' using 5:(keep(6, 'adaptive 1..3')) title 'adaptive 1 3', \
      '' using 5:(keep(6, 'adaptive 0..2')) title 'adaptive 0 2', \
      '' using 5:(keep(6, 'adaptive 1..2')) title 'adaptive 1 2', \
+     '' using 5:(keep(6, 'adaptive 1..3 growth 4')) title 'adaptive 1 3, contrast growth 4' lw 2, \
+     '' using 5:(keep(6, 'adaptive 0..3 growth 4')) title 'adaptive 0 3, contrast growth 4' lw 2, \
      '' using 5:(keep(6, 'uniform jitter')) title 'uniform, jitter 1' lw 2 dt 2, \
      '' using 5:(keep(6, 'adaptive 1..3 jitter')) title 'adaptive 1 3, jitter 1' dt 2, \
      '' using 5:(keep(6, 'adaptive 1..2 jitter')) title 'adaptive 1 2, jitter 1' dt 2, \
@@ -39,6 +41,8 @@ plot dir.'/aa.csv' using 5:(keep(7, 'uniform')) title 'uniform 1/4/16/64 spp' lw
      '' using 5:(keep(7, 'adaptive 1..3')) title 'adaptive 1 3', \
      '' using 5:(keep(7, 'adaptive 0..2')) title 'adaptive 0 2', \
      '' using 5:(keep(7, 'adaptive 1..2')) title 'adaptive 1 2', \
+     '' using 5:(keep(7, 'adaptive 1..3 growth 4')) title 'adaptive 1 3, contrast growth 4' lw 2, \
+     '' using 5:(keep(7, 'adaptive 0..3 growth 4')) title 'adaptive 0 3, contrast growth 4' lw 2, \
      '' using 5:(keep(7, 'uniform jitter')) title 'uniform, jitter 1' lw 2 dt 2, \
      '' using 5:(keep(7, 'adaptive 1..3 jitter')) title 'adaptive 1 3, jitter 1' dt 2, \
      '' using 5:(keep(7, 'adaptive 1..2 jitter')) title 'adaptive 1 2, jitter 1' dt 2
@@ -46,6 +50,24 @@ unset multiplot
 set terminal pngcairo size 900,560 font 'DejaVu Sans,11' noenhanced
 set key default
 set key top right box opaque
+set autoscale xy
+
+# 1b. The same scene at 1920 x 1440: RMSE against render time near uniform 16's.
+set output dir.'/aa_large.png'
+set title 'Anti-aliasing at 1920 x 1440 (bench/scenes/aa.mi): RMSE against a 1024-sample reference'
+set xlabel 'render time (s)'
+set ylabel 'RMSE'
+set logscale xy
+set key top right box opaque
+plot dir.'/aa_large.csv' using 5:(keep(6, 'uniform')) title 'uniform 1/4/16/64 spp' lw 2, \
+     '' using 5:(keep(6, 'adaptive 0..3')) title 'adaptive 0 3', \
+     '' using 5:(keep(6, 'adaptive 1..3')) title 'adaptive 1 3', \
+     '' using 5:(keep(6, 'adaptive 1..2')) title 'adaptive 1 2', \
+     '' using 5:(keep(6, 'adaptive 0..3 growth 4')) title 'adaptive 0 3, contrast growth 4' lw 2, \
+     '' using 5:(keep(6, 'oracle 0..3')) title 'bound, from 1 spp' with points pt 7 ps 1.8, \
+     '' using 5:(keep(6, 'oracle 1..3')) title 'bound, from 4 spp' with points pt 5 ps 1.8
+unset title
+unset logscale
 set autoscale xy
 
 # 2. Area-light noise against Lambert's closed form, with the 1/sqrt(N) line.

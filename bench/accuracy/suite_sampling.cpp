@@ -112,6 +112,7 @@ struct AaSetting {
   bool jitter;
   int minLevel, maxLevel;
   std::string contrast;  // "-" for uniform sampling
+  int growth = 1;        // -contrast_growth; 1 is mental ray's rule
   bool uniform() const { return contrast == "-"; }
   std::string name() const { return method + (jitter ? " jitter" : ""); }
 };
@@ -153,24 +154,29 @@ Measured aaReference(BenchContext& bench, const std::string& scene, int width, i
   return fine;
 }
 
-// The headline: where the best of `curves` reaches uniform 16's RMSE, against uniform 16's time.
+// The headline: where the best of `curves` reaches uniform 16's RMSE, against uniform 16's time,
+// with sandray's contrast growth and with mental ray's rule alone.
 void equalRmseSummary(BenchContext& bench, const std::string& what, const Measured& uniform16, double uniform16Rmse,
                       const std::vector<AaCurve>& curves) {
-  double best = -1, bestSpp = -1;
-  std::string bestCurve;
-  for (const AaCurve& c : curves) {
-    double t = whereReaches(c.byTime, uniform16Rmse);
-    if (t > 0 && (best < 0 || t < best)) best = t, bestSpp = whereReaches(c.bySamples, uniform16Rmse), bestCurve = c.name;
+  for (bool withGrowth : {true, false}) {
+    double best = -1, bestSpp = -1;
+    std::string bestCurve;
+    for (const AaCurve& c : curves) {
+      if (!withGrowth && c.name.find("growth") != std::string::npos) continue;
+      double t = whereReaches(c.byTime, uniform16Rmse);
+      if (t > 0 && (best < 0 || t < best)) best = t, bestSpp = whereReaches(c.bySamples, uniform16Rmse), bestCurve = c.name;
+    }
+    const std::string rule = withGrowth ? "" : ", mental ray's rule";
+    if (best > 0)
+      bench.summary(format("\n%s%s: adaptive sampling (%s) reaches the RMSE of uniform 16 samples per pixel (%.5f) in %.3f s "
+                           "against %.3f s: **%.2fx** its time (goal <= 0.4x), with %.1f samples per pixel "
+                           "(%.2fx as many).\n",
+                           what.c_str(), rule.c_str(), bestCurve.c_str(), uniform16Rmse, best, uniform16.renderSeconds,
+                           best / uniform16.renderSeconds, bestSpp, bestSpp / 16));
+    else
+      bench.summary(format("\n%s%s: no adaptive setting reached the RMSE of uniform 16 samples per pixel (%.5f).\n",
+                           what.c_str(), rule.c_str(), uniform16Rmse));
   }
-  if (best > 0)
-    bench.summary(format("\n%s: adaptive sampling (%s) reaches the RMSE of uniform 16 samples per pixel (%.5f) in %.3f s "
-                         "against %.3f s: **%.2fx** its time (goal <= 0.4x), with %.1f samples per pixel "
-                         "(%.2fx as many).\n",
-                         what.c_str(), bestCurve.c_str(), uniform16Rmse, best, uniform16.renderSeconds,
-                         best / uniform16.renderSeconds, bestSpp, bestSpp / 16));
-  else
-    bench.summary(format("\n%s: no adaptive setting reached the RMSE of uniform 16 samples per pixel (%.5f).\n", what.c_str(),
-                         uniform16Rmse));
 }
 
 // An anti-aliasing part's settings and their render jobs, named `prefix` and the setting.
@@ -180,16 +186,19 @@ struct AaGrid {
   std::vector<AaSetting> settings;
   std::vector<RenderJob> jobs;
 
-  void add(bool jitter, int minLevel, int maxLevel, const std::string& contrast) {
+  void add(bool jitter, int minLevel, int maxLevel, const std::string& contrast, int growth = 1) {
     const std::string mn = std::to_string(minLevel), mx = std::to_string(maxLevel);
     const bool uniform = contrast == "-";
     std::vector<std::string> args{"-samples", mn, mx};
     if (!uniform) args.insert(args.end(), {"-contrast", contrast, contrast, contrast, contrast});
+    if (growth != 1) args.insert(args.end(), {"-contrast_growth", std::to_string(growth)});
     if (jitter) args.insert(args.end(), {"-jitter", "1"});
     args.insert(args.end(), extraArgs.begin(), extraArgs.end());
-    const std::string method = uniform ? "uniform" : format("adaptive %d..%d", minLevel, maxLevel);
-    settings.push_back({method, jitter, minLevel, maxLevel, contrast});
-    jobs.push_back({scene, prefix + (jitter ? "j" : "") + mn + "_" + mx + "_" + contrast, args});
+    const std::string grown = growth != 1 ? format(" growth %d", growth) : "";
+    const std::string method = uniform ? "uniform" : format("adaptive %d..%d%s", minLevel, maxLevel, grown.c_str());
+    settings.push_back({method, jitter, minLevel, maxLevel, contrast, growth});
+    jobs.push_back({scene, prefix + (jitter ? "j" : "") + mn + "_" + mx + "_" + contrast + (growth != 1 ? "_g" + std::to_string(growth) : ""),
+                    args});
   }
   // Every setting in rounds, each once a round, then uniform 16 on the scene with nothing but
   // its camera and light (the oracle's price of a sample that hits nothing): one Measured each.
@@ -254,6 +263,10 @@ void antiAliasing(BenchContext& bench) {
       for (const char* contrast : contrasts) grid.add(jitter, minLevel, maxLevel, contrast);
     }
   }
+  // sandray's contrast growth 4 (a cell's contrast weighed by its area), at the contrasts
+  // where it crosses uniform 16's RMSE from 4 samples a pixel and from 1.
+  for (const char* contrast : {"0.4", "0.3", "0.25", "0.2", "0.15", "0.1"}) grid.add(false, 1, 3, contrast, 4);
+  for (const char* contrast : {"0.1", "0.05", "0.03", "0.02"}) grid.add(false, 0, 3, contrast, 4);
   const std::vector<Measured> measured = grid.render(bench);
 
   bench.summary(format("### Anti-aliasing (`bench/scenes/aa.mi`, %d x %d, box filter; reference: 1024 jittered samples per "
@@ -283,6 +296,7 @@ void antiAliasingLarge(BenchContext& bench) {
   const std::vector<const char*> contrasts[] = {{"0.1", "0.05"}, {"0.2", "0.15", "0.1"}, {"0.5", "0.25", "0.2"}};
   for (size_t r = 0; r < std::size(ranges); ++r)
     for (const char* contrast : contrasts[r]) grid.add(false, ranges[r].first, ranges[r].second, contrast);
+  for (const char* contrast : {"0.05", "0.04", "0.03"}) grid.add(false, 0, 3, contrast, 4);
   const std::vector<Measured> measured = grid.render(bench);
 
   bench.summary(format("### Anti-aliasing at %d x %d (`bench/scenes/aa.mi`, box filter; reference: 1024 jittered samples "
