@@ -11,8 +11,8 @@ keep(col, name) = (strcol(1) eq name) ? column(col) : 1/0
 # 1. Anti-aliasing: RMSE and max error against render time, uniform against adaptive.
 # One key for both panels, beside them: inside either it hid points.
 set output dir.'/aa.png'
-set terminal pngcairo size 1150,560 font 'DejaVu Sans,11' noenhanced
-set multiplot layout 1,2 margins 0.09,0.76,0.11,0.88 spacing 0.09 title 'Anti-aliasing (bench/scenes/aa.mi): error against a 1024-sample reference'
+set terminal pngcairo size 1200,560 font 'DejaVu Sans,11' noenhanced
+set multiplot layout 1,2 margins 0.08,0.74,0.11,0.88 spacing 0.09 title 'Anti-aliasing (bench/scenes/aa.mi): error against a 1024-sample reference'
 set logscale xy
 set xlabel 'render time (s)'
 set ylabel 'RMSE'
@@ -25,8 +25,8 @@ plot dir.'/aa.csv' using 5:(keep(6, 'uniform')) title 'uniform 1/4/16/64 spp' lw
      '' using 5:(keep(6, 'adaptive 1..3')) title 'adaptive 1 3', \
      '' using 5:(keep(6, 'adaptive 0..2')) title 'adaptive 0 2', \
      '' using 5:(keep(6, 'adaptive 1..2')) title 'adaptive 1 2', \
-     '' using 5:(keep(6, 'adaptive 1..3 growth 4')) title 'adaptive 1 3, contrast growth 4' lw 2, \
-     '' using 5:(keep(6, 'adaptive 0..3 growth 4')) title 'adaptive 0 3, contrast growth 4' lw 2, \
+     '' using 5:(keep(6, 'adaptive 1..3 growth 4')) title 'adaptive 1 3, growth 4' lw 2, \
+     '' using 5:(keep(6, 'adaptive 0..3 growth 4')) title 'adaptive 0 3, growth 4' lw 2, \
      '' using 5:(keep(6, 'uniform jitter')) title 'uniform, jitter 1' lw 2 dt 2, \
      '' using 5:(keep(6, 'adaptive 1..3 jitter')) title 'adaptive 1 3, jitter 1' dt 2, \
      '' using 5:(keep(6, 'adaptive 1..2 jitter')) title 'adaptive 1 2, jitter 1' dt 2, \
@@ -41,8 +41,8 @@ plot dir.'/aa.csv' using 5:(keep(7, 'uniform')) title 'uniform 1/4/16/64 spp' lw
      '' using 5:(keep(7, 'adaptive 1..3')) title 'adaptive 1 3', \
      '' using 5:(keep(7, 'adaptive 0..2')) title 'adaptive 0 2', \
      '' using 5:(keep(7, 'adaptive 1..2')) title 'adaptive 1 2', \
-     '' using 5:(keep(7, 'adaptive 1..3 growth 4')) title 'adaptive 1 3, contrast growth 4' lw 2, \
-     '' using 5:(keep(7, 'adaptive 0..3 growth 4')) title 'adaptive 0 3, contrast growth 4' lw 2, \
+     '' using 5:(keep(7, 'adaptive 1..3 growth 4')) title 'adaptive 1 3, growth 4' lw 2, \
+     '' using 5:(keep(7, 'adaptive 0..3 growth 4')) title 'adaptive 0 3, growth 4' lw 2, \
      '' using 5:(keep(7, 'uniform jitter')) title 'uniform, jitter 1' lw 2 dt 2, \
      '' using 5:(keep(7, 'adaptive 1..3 jitter')) title 'adaptive 1 3, jitter 1' dt 2, \
      '' using 5:(keep(7, 'adaptive 1..2 jitter')) title 'adaptive 1 2, jitter 1' dt 2

@@ -154,8 +154,8 @@ Measured aaReference(BenchContext& bench, const std::string& scene, int width, i
   return fine;
 }
 
-// The headline: where the best of `curves` reaches uniform 16's RMSE, against uniform 16's time,
-// with sandray's contrast growth and with mental ray's rule alone.
+// The headline: where the best of `curves` reaches uniform 16's RMSE, against uniform 16's time;
+// where that best uses sandray's contrast growth, also the best of mental ray's rule alone.
 void equalRmseSummary(BenchContext& bench, const std::string& what, const Measured& uniform16, double uniform16Rmse,
                       const std::vector<AaCurve>& curves) {
   for (bool withGrowth : {true, false}) {
@@ -176,6 +176,7 @@ void equalRmseSummary(BenchContext& bench, const std::string& what, const Measur
     else
       bench.summary(format("\n%s%s: no adaptive setting reached the RMSE of uniform 16 samples per pixel (%.5f).\n",
                            what.c_str(), rule.c_str(), uniform16Rmse));
+    if (bestCurve.find("growth") == std::string::npos) break;
   }
 }
 
