@@ -158,7 +158,8 @@ class AdaptiveSampler : private LatticeLayout {
     // Uniform sampling's rows share nothing and cost about the same, so its bands need no
     // height to keep the threads busy: 64 rows, within an eighth of the budget, touch fewer
     // fresh pages (uniform 16 at 1920 x 1440, medians of 7 alternating, with each row's block
-    // cleared by its own task below: 2.049 s to 1.993 s, and 1.981 s to 1.947 s in a second run; the same image).
+    // cleared by its own task below: 2.049 s to 1.993 s, and 1.981 s to 1.947 s in a second
+    // run; the same image).
     if (cell_ == 1) band = int(std::clamp<size_t>(settings_.latticeBytes / 8 / rowBytes, 8, 64));
     int pixelRows = settings_.y1 - settings_.y0, nextPixelRow = 0;
     for (int cy0 = 0; cy0 < cellsY_; cy0 += band) {

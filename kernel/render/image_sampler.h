@@ -7,11 +7,12 @@
 // levels finer than `min` splits only where they differ by more than contrast * g^k). So is
 // a cell beside a split one of its size when the point that split traced on their shared
 // edge differs from its corners by as much (edges between rows of `min` cells excepted): a
-// feature caught at one cell's corner is followed into its neighbours. A cell that is not split fills the finer lattice points inside it by
-// bilinear interpolation of its corners. The pixel filter then gathers the lattice points
-// of level max(0, max) around each pixel (where a narrow filter reads only unsplit cells, it
-// weighs their corners instead, which is the same sum without the points, plus what the
-// points a split neighbour traced or filled on the pixel's edges add).
+// feature caught at one cell's corner is followed into its neighbours. A cell that is not
+// split fills the finer lattice points inside it by bilinear interpolation of its corners.
+// The pixel filter then gathers the lattice points of level max(0, max) around each pixel
+// (where a narrow filter reads only unsplit cells, it weighs their corners instead, which is
+// the same sum without the points, plus what the points a split neighbour traced or filled on
+// the pixel's edges add).
 //
 // A sample's position and colour depend only on its lattice point, a row of cells is worked on
 // only when neither row beside it is (the rows of even index as the lattice has room for them,
