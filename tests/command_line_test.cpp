@@ -86,7 +86,7 @@ TEST(CommandLine, RenderOverrides) {
   ASSERT_TRUE(parse({"-contrast_growth", "4", "a.mi"}, grown, problem)) << problem;
   EXPECT_EQ(grown.contrastGrowth, 4.0f);
   EXPECT_EQ(CommandLine().contrastGrowth, 0.0f);  // not given: the options'
-  for (const char* growth : {"0.5", "0", "-2", "nan", "inf", "x"}) {
+  for (const char* growth : {"0.999", "0", "nan", "inf", "x"}) {
     CommandLine badGrowth;
     EXPECT_FALSE(parse({"-contrast_growth", growth}, badGrowth, problem)) << growth;
   }

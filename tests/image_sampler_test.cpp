@@ -246,6 +246,55 @@ TEST(ImageSampler, ContrastGrowthRaisesTheContrastOfFinerLevels) {
   EXPECT_EQ(countFor(100), everyOther);    // the `min` cells still split on the contrast itself
 }
 
+// Two levels below `min` (8-pixel cells, 0.32 across; 4-pixel 0.16; 2-pixel 0.08, contrast
+// 0.05): the growth compounds, contrast * g^k at the k-th finer level; below 1 it is taken as 1.
+TEST(ImageSampler, ContrastGrowthCompoundsOverLevels) {
+  auto ramp = [](float x, float) { return 0.04f * x; };
+  auto countFor = [&](float growth, float contrast) {
+    FunctionSource source(ramp);
+    SamplingSettings s = settings(-3, 0);
+    for (float& c : s.contrast) c = contrast;
+    s.contrastGrowth = growth;
+    render(s, source);
+    return source.count.load();
+  };
+  auto lattice = [](int cellPixels) { return uint64_t(kSize / cellPixels + 1) * (kSize / cellPixels + 1); };
+  EXPECT_EQ(countFor(1.2f, 0.05f), lattice(1));  // 0.08 > 0.05 * 1.44
+  EXPECT_EQ(countFor(1.5f, 0.05f), lattice(2));  // 0.16 > 0.075, 0.08 < 0.1125
+  EXPECT_EQ(countFor(3, 0.05f), lattice(2));     // 0.16 > 0.15, 0.08 < 0.45
+  EXPECT_EQ(countFor(4, 0.05f), lattice(4));     // 0.16 < 0.2
+  EXPECT_EQ(countFor(0.5f, 0.1f), lattice(2));   // as growth 1: 0.16 > 0.1, 0.08 < 0.1
+  EXPECT_EQ(countFor(1, 0.1f), lattice(2));
+}
+
+// A neighbour's feature is followed only where it differs by the level's own contrast: pixel
+// 0's corner catches a bright spot, and its cell's point on its right edge a faint bar (0.3)
+// along the row. With mental ray's rule (contrast 0.1 at every level) pixel 1's cell follows
+// it and finds it as uniform sampling does; with growth 5 it would need 0.5 and does not.
+TEST(ImageSampler, ContrastGrowthAppliesToFollowingANeighboursFeature) {
+  auto spotAndBar = [](float x, float y) {
+    if (x < 0.3f && y < 0.7f) return 1.0f;
+    return x < 20 && y > 0.55f && y < 0.7f ? 0.3f : 0.0f;
+  };
+  FunctionSource uniformSource(spotAndBar);
+  const std::vector<float> uniform = render(settings(2, 2), uniformSource);
+  auto pixelOne = [&](float growth, uint64_t& samples) {
+    FunctionSource source(spotAndBar);
+    SamplingSettings s = settings(-1, 2);
+    s.contrastGrowth = growth;
+    const float value = render(s, source)[4];
+    samples = source.count.load();
+    return value;
+  };
+  uint64_t followed = 0, notFollowed = 0;
+  EXPECT_NEAR(uniform[4], 0.075f, 1e-6);  // one of the four rows of samples on the bar
+  EXPECT_FLOAT_EQ(pixelOne(1, followed), uniform[4]);
+  const float grown = pixelOne(5, notFollowed);
+  EXPECT_GT(grown, 0.0f);  // the bar's points on the edge pixel 0's split cell traced
+  EXPECT_LT(grown, 0.05f);
+  EXPECT_LT(notFollowed, followed);
+}
+
 // The price of starting coarse: a line thinner than the min cell falls between its corners.
 TEST(ImageSampler, ALineThinnerThanTheMinCellIsMissed) {
   auto line = [](float x, float) { return x > 9.3f && x < 9.5f ? 1.0f : 0.0f; };
@@ -339,15 +388,22 @@ TEST(ImageSampler, StreamingWithTheLeastRoomOrBandByBandGivesTheSameImage) {
     const char* filter;
     bool depth;
     int x0, y0, x1, y1;
+    float growth;
   };
-  const Case cases[] = {{0, 3, "box", false, 0, 0, kSize, kSize},     {1, 3, "box", true, 0, 0, kSize, kSize},
-                        {-1, 2, "box", false, 2, 3, 30, 30},          {-1, 2, "mitchell", false, 0, 0, kSize, kSize},
-                        {-2, 1, "gauss", true, 1, 0, kSize, 29},      {-3, 0, "box", false, 0, 0, kSize, kSize}};
+  // Uniform sampling (`2 2`) runs band by band whatever the settings: with the least room, in
+  // bands of 8 rows whose blocks are reused.
+  const Case cases[] = {{0, 3, "box", false, 0, 0, kSize, kSize, 1},  {1, 3, "box", true, 0, 0, kSize, kSize, 1},
+                        {-1, 2, "box", false, 2, 3, 30, 30, 1},       {-1, 2, "mitchell", false, 0, 0, kSize, kSize, 1},
+                        {-2, 1, "gauss", true, 1, 0, kSize, 29, 1},   {-3, 0, "box", false, 0, 0, kSize, kSize, 1},
+                        {0, 3, "box", true, 0, 0, kSize, kSize, 4},   {-1, 2, "mitchell", false, 0, 0, kSize, kSize, 2},
+                        {2, 2, "gauss", true, 0, 0, kSize, kSize, 1}};
   for (const Case& c : cases) {
-    SCOPED_TRACE(::testing::Message() << "samples " << c.minLevel << " " << c.maxLevel << ", " << c.filter);
+    SCOPED_TRACE(::testing::Message() << "samples " << c.minLevel << " " << c.maxLevel << ", " << c.filter << ", growth "
+                                      << c.growth);
     SamplingSettings s = settings(c.minLevel, c.maxLevel);
     s.filter = PixelFilter::named(c.filter, nullptr);
     std::fill_n(s.contrast, 4, 0.05f);
+    s.contrastGrowth = c.growth;
     s.x0 = c.x0, s.y0 = c.y0, s.x1 = c.x1, s.y1 = c.y1;
     auto image = [&](SamplingSettings with, SampleSource& source, int threads, std::vector<float>& depth) {
       std::vector<float> pixels(size_t(kSize) * kSize * 4, -1.0f);

@@ -245,9 +245,9 @@ TEST(Renderer, ContrastAndFilterOverridesWinOverTheOptions) {
 // The options' `contrast growth` (sandray's own) and -contrast_growth over it: a growth of 16
 // keeps the 2-pixel cells beside the edge from splitting at contrast 0.1 (they would need a
 // difference of 1.6), so fewer eye rays than mental ray's rule; one below 1 is refused with a
-// warning at the statement, and mental ray's rule used.
+// warning at the statement (what the sampler then does is ContrastGrowthCompoundsOverLevels').
 TEST(Renderer, ContrastGrowthComesFromTheOptionsOrTheCommandLine) {
-  uint64_t plain = 0, grown = 0, fromCommandLine = 0, refused = 0;
+  uint64_t plain = 0, grown = 0, fromCommandLine = 0;
   renderHalfPlane("samples -2 0 contrast 0.1 0.1 0.1 0.1", {}, &plain, 0.1f);
   renderHalfPlane("samples -2 0 contrast 0.1 0.1 0.1 0.1 contrast growth 16", {}, &grown, 0.1f);
   render::RenderOverrides growth;
@@ -267,14 +267,10 @@ TEST(Renderer, ContrastGrowthComesFromTheOptionsOrTheCommandLine) {
                    "instance \"h\" \"half\" material \"m\" end instance\n"
                    "instgroup \"root\" \"cam_i\" \"h\" end instgroup\n"
                    "render \"root\" \"cam_i\" \"opt\"\n", "growth.mi");
-  refused = session.renderer.statistics().eyeRays;
   bool warned = false;
   for (const std::string& w : session.run.warnings())
     warned |= w.find("growth.mi:4:3: contrast growth takes a number of at least 1") != std::string::npos;
-  std::string all;
-  for (const std::string& w : session.run.warnings()) all += w + "\n";
-  EXPECT_TRUE(warned) << all;
-  EXPECT_EQ(refused, plain);
+  EXPECT_TRUE(warned);
 }
 
 // -window renders only its pixels, and those as the whole image has them.

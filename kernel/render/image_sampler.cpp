@@ -121,8 +121,8 @@ class AdaptiveSampler : private LatticeLayout {
     // The contrast of each level from `min` down, the finest last.
     std::array<float, 4> contrast;
     std::copy_n(s.contrast, 4, contrast.begin());
-    const float growth = std::isfinite(s.contrastGrowth) && s.contrastGrowth > 0 ? s.contrastGrowth : 1.0f;
-    for (int level = minLevel_; level <= std::max(minLevel_, maxLevel_); ++level) {
+    const float growth = std::isfinite(s.contrastGrowth) && s.contrastGrowth >= 1 ? s.contrastGrowth : 1.0f;
+    for (int level = minLevel_; level <= maxLevel_; ++level) {
       levelContrast_.push_back(contrast);
       for (float& c : contrast) c *= growth;
     }
@@ -138,7 +138,8 @@ class AdaptiveSampler : private LatticeLayout {
     if (cell_ > 1 && settings_.streamRows && stream(pixels, depth, imageWidth, progress)) return samples_;
     // Otherwise band by band (uniform sampling, whose rows share nothing, and rows of cells
     // too tall to stream). A band is worked on at once. Each ends in a wait for the slowest
-    // thread, so it is tall: up to 512 lattice rows where the lattice takes no more than
+    // thread, so a band of cells is tall (uniform sampling's are not, below): up to 512
+    // lattice rows where the lattice takes no more than
     // the budget (bench/scenes/aa.mi, median of 7: 64 rows 0.146 s, 128 rows 0.139 s, 256
     // rows 0.137 s, 512 rows 0.134 s with `samples 1 3`; 0.057 s to 0.049 s with `samples 0
     // 2`), at least 64 rows, and no more than an eighth of the window, whose progress is shown
@@ -160,7 +161,10 @@ class AdaptiveSampler : private LatticeLayout {
     // fresh pages (uniform 16 at 1920 x 1440, medians of 7 alternating, with each row's block
     // cleared by its own task below: 2.049 s to 1.993 s, and 1.981 s to 1.947 s in a second
     // run; the same image).
-    if (cell_ == 1) band = int(std::clamp<size_t>(settings_.latticeBytes / 8 / rowBytes, 8, 64));
+    if (cell_ == 1) {
+      band = int(std::clamp<size_t>(settings_.latticeBytes / 8 / rowBytes, 8, 64));
+      band = std::max(1, std::min(band, int(std::min<size_t>(kMaxBandBytes / rowBytes, 64))));
+    }
     int pixelRows = settings_.y1 - settings_.y0, nextPixelRow = 0;
     for (int cy0 = 0; cy0 < cellsY_; cy0 += band) {
       int cy1 = std::min(cellsY_, cy0 + band);

@@ -45,6 +45,7 @@ struct SamplingSettings {
   // splits cells of every size on the same contrast; 4 weighs a cell's contrast by its area,
   // the share of a `min` cell its interpolation can get wrong (at 1920 x 1440, bench/scenes/aa.mi
   // reaches uniform 16's error in three quarters of the time that mental ray's rule takes).
+  // Below 1, or not finite, it is taken as 1.
   float contrastGrowth = 1;
   float jitter = 0;                        // 0..1 of the finest sample spacing
   PixelFilter filter;
