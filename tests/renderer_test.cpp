@@ -206,7 +206,7 @@ TEST(Renderer, LightListsAndLightQueries) {
 // the edge at x = 8 that the options' box filter keeps apart. The edge lies at pixel x
 // 8 + 2 `edgeX`.
 std::vector<float> renderHalfPlane(const std::string& options, const render::RenderOverrides& overrides,
-                                   uint64_t* eyeRays, float edgeX = 0) {
+                                   uint64_t* eyeRays, float edgeX = 0, std::vector<std::string>* warnings = nullptr) {
   const std::string x = std::to_string(edgeX);
   RenderSession session;
   session.renderer.setOverrides(overrides);
@@ -222,6 +222,7 @@ std::vector<float> renderHalfPlane(const std::string& options, const render::Ren
                    "render \"root\" \"cam_i\" \"opt\"\n");
   EXPECT_TRUE(session.run.errors().empty()) << session.run.errors().front();
   if (eyeRays) *eyeRays = session.renderer.statistics().eyeRays;
+  if (warnings) *warnings = session.run.warnings();
   return {session.renderer.image().pixels.begin(), session.renderer.image().pixels.end()};
 }
 
@@ -257,19 +258,11 @@ TEST(Renderer, ContrastGrowthComesFromTheOptionsOrTheCommandLine) {
   EXPECT_LT(grown, plain);
   EXPECT_EQ(fromCommandLine, grown);
 
-  RenderSession session;
-  session.run.text("link \"test_shaders.so\"\n$include \"" + kDeclarations + "\"\n"
-                   "options \"opt\" samples -2 0\n  contrast growth 0.5 end options\n"
-                   "camera \"cam\" focal infinity aperture 8 aspect 1 resolution 16 16 end camera\n"
-                   "instance \"cam_i\" \"cam\" transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 -5 1 end instance\n"
-                   "material \"m\" \"t_const\" (\"value\" 1 1 1 1) end material\n"
-                   "object \"half\" group 0.1 -9 0 9 -9 0 9 9 0 0.1 9 0 v 0 v 1 v 2 v 3 c 0 1 2 3 end group end object\n"
-                   "instance \"h\" \"half\" material \"m\" end instance\n"
-                   "instgroup \"root\" \"cam_i\" \"h\" end instgroup\n"
-                   "render \"root\" \"cam_i\" \"opt\"\n", "growth.mi");
+  std::vector<std::string> warnings;
+  renderHalfPlane("samples -2 0\n  contrast growth 0.5", {}, nullptr, 0.1f, &warnings);
   bool warned = false;
-  for (const std::string& w : session.run.warnings())
-    warned |= w.find("growth.mi:4:3: contrast growth takes a number of at least 1") != std::string::npos;
+  for (const std::string& w : warnings)
+    warned |= w.find("t.mi:4:3: contrast growth takes a number of at least 1") != std::string::npos;
   EXPECT_TRUE(warned);
 }
 

@@ -162,8 +162,8 @@ class AdaptiveSampler : private LatticeLayout {
     // cleared by its own task below: 2.049 s to 1.993 s, and 1.981 s to 1.947 s in a second
     // run; the same image).
     if (cell_ == 1) {
-      band = int(std::clamp<size_t>(settings_.latticeBytes / 8 / rowBytes, 8, 64));
-      band = std::max(1, std::min(band, int(std::min<size_t>(kMaxBandBytes / rowBytes, 64))));
+      const size_t budgetRows = std::max<size_t>(8, settings_.latticeBytes / 8 / rowBytes);
+      band = int(std::clamp<size_t>(std::min(budgetRows, kMaxBandBytes / rowBytes), 1, 64));
     }
     int pixelRows = settings_.y1 - settings_.y0, nextPixelRow = 0;
     for (int cy0 = 0; cy0 < cellsY_; cy0 += band) {
